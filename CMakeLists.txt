@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(rosemotion VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROSEMOTION_BUILD_TESTS "Build the doctest suite" ON)
+message(STATUS "rosemotion: build type ${CMAKE_BUILD_TYPE}, tests ${ROSEMOTION_BUILD_TESTS}")
+
+# Dependencies: Debian packages only (scripts/setup.sh installs them).
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(FastFloat REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for our own targets only.
+add_library(rosemotion_warnings INTERFACE)
+target_compile_options(rosemotion_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+
+# ---- engine: no GL, window, ImGui or USB --------------------------------------
+file(GLOB ROSEMOTION_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/src/*.cpp)
+add_library(rosemotion_engine STATIC ${ROSEMOTION_ENGINE_SOURCES})
+target_include_directories(rosemotion_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/include)
+target_link_libraries(rosemotion_engine
+  PUBLIC Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float rosemotion_warnings)
+target_compile_definitions(rosemotion_engine PRIVATE
+  ROSEMOTION_SOURCE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets"
+  ROSEMOTION_VERSION="${PROJECT_VERSION}")
+
+# ---- the command-line tool --------------------------------------------------------
+file(GLOB ROSEMOTION_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(rosemotion ${ROSEMOTION_APP_SOURCES})
+target_link_libraries(rosemotion PRIVATE rosemotion_engine CLI11::CLI11 rosemotion_warnings)
+target_compile_definitions(rosemotion PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}")
+set_target_properties(rosemotion PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Assets next to the executable, so an installed or copied build finds them.
+file(GLOB ROSEMOTION_ASSET_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assets/*)
+add_custom_command(TARGET rosemotion POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/assets
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ROSEMOTION_ASSET_FILES} ${CMAKE_BINARY_DIR}/assets/)
+
+if(ROSEMOTION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Configures and builds into build/ (Release). The executable is build/rosemotion.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$here/build" -j"$(nproc)"

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs what is missing on a Debian 12 machine (Debian packages and the
+# npm packages the interoperability tests use). Safe to run again.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+
+debs=(
+  build-essential cmake pkg-config git ca-certificates
+  nlohmann-json3-dev libcli11-dev libfast-float-dev doctest-dev libeigen3-dev
+  assimp-utils
+)
+need_node=1
+if command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; then need_node=0; fi
+[ "$need_node" = 1 ] && debs+=(nodejs npm)
+
+missing=()
+for p in "${debs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" = 0 ] || SUDO="sudo"
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+# npm packages for the independent-reader tests (three.js), from the lock file.
+if [ -f "$here/tests/js/package.json" ]; then
+  if [ ! -d "$here/tests/js/node_modules/three" ]; then
+    echo "setup: npm packages for tests/js"
+    (cd "$here/tests/js" && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+fi

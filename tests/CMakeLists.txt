@@ -1,0 +1,21 @@
+find_package(doctest REQUIRED)
+
+# One doctest executable per tier; ctest labels them (core, io, interop).
+set(ROSEMOTION_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+foreach(tier core io interop)
+  file(GLOB tier_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}_*.cpp)
+  if(NOT tier_sources)
+    continue()
+  endif()
+  add_executable(test_${tier} test_main.cpp test_util.cpp ${tier_sources})
+  target_link_libraries(test_${tier} PRIVATE rosemotion_engine doctest::doctest rosemotion_warnings)
+  target_include_directories(test_${tier} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${tier} PRIVATE
+    ROSEMOTION_TEST_DATA="${ROSEMOTION_TEST_DATA}"
+    ROSEMOTION_TEST_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}"
+    ROSEMOTION_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    ROSEMOTION_EXE="$<TARGET_FILE:rosemotion>")
+  add_dependencies(test_${tier} rosemotion)
+  add_test(NAME ${tier} COMMAND test_${tier})
+  set_tests_properties(${tier} PROPERTIES LABELS ${tier} TIMEOUT 900)
+endforeach()
