@@ -4,12 +4,14 @@ namespace rosemotion {
 
 static std::string compose(const std::string& file, const std::string& message, std::int64_t line,
                            std::int64_t column) {
-    std::string s = file;
+    std::string loc;
     if (line > 0) {
-        s += ":" + std::to_string(line);
-        if (column > 0) s += ":" + std::to_string(column);
+        loc.append(":").append(std::to_string(line));
+        if (column > 0) loc.append(":").append(std::to_string(column));
     }
-    s += ": " + message;
+    std::string s;
+    s.reserve(file.size() + loc.size() + message.size() + 2);
+    s.append(file).append(loc).append(": ").append(message);
     return s;
 }
 

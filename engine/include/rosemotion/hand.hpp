@@ -62,6 +62,7 @@ struct Hand {
     double pinch_strength = 0, grab_strength = 0;
     Palm palm;
     Digit digits[5];       ///< indexed by Finger
+    bool has_fingers = true;   ///< false: the source gave no digits for this hand ("no fingers")
     bool has_arm = false;  ///< false: `arm` is meaningless (pre-2.1 services)
     Arm arm;
 };

@@ -69,3 +69,14 @@ void forward_kinematics(const Motion& motion, int f, std::vector<JointPose>& out
 void rest_pose(const Skeleton& skeleton, std::vector<JointPose>& out);
 
 }  // namespace rosemotion
+
+namespace rosemotion {
+
+/// Keeps frames of a motion: the frame-rate throttle of docs/pipeline.md 7
+/// over the frame times (fps <= 0: every frame), then frames first..last
+/// (1-based, inclusive, over the accepted frames; 0 = open end). The frame
+/// time becomes 1/fps when a throttle is given. Throws std::invalid_argument
+/// when the range selects nothing.
+Motion select_frames(const Motion& motion, double fps, int first, int last);
+
+}  // namespace rosemotion

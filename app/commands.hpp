@@ -1,0 +1,21 @@
+// The rosemotion subcommands. Each returns the process exit code:
+// 0 done, 2 bad usage or bad input, 1 any other failure.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace rosemotion::app {
+
+/// Registers a subcommand; `run` is called when it was chosen.
+using CommandRunner = std::function<int()>;
+void add_info_command(CLI::App& app, CommandRunner& run);
+void add_convert_command(CLI::App& app, CommandRunner& run);
+void add_bench_command(CLI::App& app, CommandRunner& run);
+
+/// Parses "A:B" (1-based, inclusive; either side may be empty).
+bool parse_range(const std::string& s, int& first, int& last);
+
+}  // namespace rosemotion::app
