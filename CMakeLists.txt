@@ -19,7 +19,8 @@ find_package(Threads REQUIRED)
 
 # Warnings for our own targets only.
 add_library(rosemotion_warnings INTERFACE)
-target_compile_options(rosemotion_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+target_compile_options(rosemotion_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers
+  -Wno-restrict)  # GCC 12 false positives in std::string (GCC bug 105329)
 
 # ---- engine: no GL, window, ImGui or USB --------------------------------------
 file(GLOB ROSEMOTION_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/src/*.cpp)
@@ -28,6 +29,10 @@ target_include_directories(rosemotion_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(rosemotion_engine
   PUBLIC Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float rosemotion_warnings)
+# The solver's angle kernel is written to vectorise (target_clones picks
+# AVX-512, AVX2 or baseline at run time); errno-free maths lets it.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/src/solver.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_compile_definitions(rosemotion_engine PRIVATE
   ROSEMOTION_SOURCE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets"
   ROSEMOTION_VERSION="${PROJECT_VERSION}")

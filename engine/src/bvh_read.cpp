@@ -375,7 +375,7 @@ private:
             while (p < end && is_space(*p)) ++p;  // line ends and blank lines
             if (p == end) break;
             if (n == cap) {
-                cap = std::min(possible, cap * 2);
+                cap = std::max(cap + 1, std::min(possible, cap * 2));
                 values.resize(static_cast<std::size_t>(cap * C));
             }
             const char* line_start = p;

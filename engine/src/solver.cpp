@@ -4,7 +4,9 @@
 
 #include "rosemotion/error.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace rosemotion {
 
@@ -22,32 +24,6 @@ struct JointList {
     }
 };
 const JointList kJoints;
-
-// atan(k/8) for k = 0..8.
-struct AtanTable {
-    double v[9];
-    AtanTable() {
-        for (int k = 0; k <= 8; ++k) v[k] = std::atan(k / 8.0);
-    }
-};
-const AtanTable kAtan;
-
-// atan2 with |error| < 1e-14 rad: reduce to t in [0,1], then around the
-// nearest k/8 (|u| <= 1/16) where a 5-term series is exact to ~5e-15.
-inline double fast_atan2(double y, double x) {
-    double ax = std::fabs(x), ay = std::fabs(y);
-    double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-    double t = mx > 0 ? mn / mx : 0.0;
-    int k = static_cast<int>(t * 8.0 + 0.5);
-    double c = k * 0.125;
-    double u = (t - c) / (1.0 + t * c);
-    double u2 = u * u;
-    double a = kAtan.v[k] +
-               u * (1.0 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 * (1.0 / 9 - u2 * (1.0 / 11))))));
-    if (ay > ax) a = kPi / 2 - a;
-    if (std::signbit(x)) a = kPi - a;
-    return std::copysign(a, y);
-}
 
 }  // namespace
 
@@ -88,58 +64,133 @@ void solve_angles_reference(const HandTrack& track, const std::array<Mat3, kHand
     }
 }
 
+namespace {
+
+// atan on [0, 1] without tables or branches: fold t > tan(pi/8) onto
+// (t - 1) / (t + 1) around pi/4, then an odd series in |u| <= 0.4143 whose
+// truncation error is below 1e-11 rad.
+inline double atan_unit(double t) {
+    const bool fold = t > 0.41421356237309503;
+    const double folded = (t - 1.0) / (t + 1.0);
+    double u = fold ? folded : t;
+    double u2 = u * u;
+    double p = 1.0 / 25;
+    p = p * u2 - 1.0 / 23;
+    p = p * u2 + 1.0 / 21;
+    p = p * u2 - 1.0 / 19;
+    p = p * u2 + 1.0 / 17;
+    p = p * u2 - 1.0 / 15;
+    p = p * u2 + 1.0 / 13;
+    p = p * u2 - 1.0 / 11;
+    p = p * u2 + 1.0 / 9;
+    p = p * u2 - 1.0 / 7;
+    p = p * u2 + 1.0 / 5;
+    p = p * u2 - 1.0 / 3;
+    p = p * u2 + 1.0;
+    double a = u * p;
+    return fold ? a + kPi / 4 : a;
+}
+
+inline double vec_atan2(double y, double x) {
+    double ax = std::fabs(x), ay = std::fabs(y);
+    double mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+    double t = mn / (mx > 0 ? mx : 1.0);
+    double a = atan_unit(t);
+    a = ay > ax ? kPi / 2 - a : a;
+    a = std::copysign(1.0, x) < 0.0 ? kPi - a : a;  // signbit, in a form that vectorises
+    return std::copysign(a, y);
+}
+
+// Rotation-matrix entries of a block of joints, structure of arrays.
+constexpr int kBlockFrames = 64;
+constexpr int kMaxJoints = kHandNodes;
+struct Block {
+    alignas(64) double r00[kBlockFrames * kMaxJoints], r10[kBlockFrames * kMaxJoints], r20[kBlockFrames * kMaxJoints],
+        r21[kBlockFrames * kMaxJoints], r22[kBlockFrames * kMaxJoints], r01[kBlockFrames * kMaxJoints],
+        r11[kBlockFrames * kMaxJoints];
+    alignas(64) double ox[kBlockFrames * kMaxJoints], oy[kBlockFrames * kMaxJoints], oz[kBlockFrames * kMaxJoints];
+};
+
+// The Cardan extraction of pipeline.md 3 over n joints, branch-free so the
+// compiler vectorises it; the second solution is the first shifted by pi.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void cardan_block(
+    const double* __restrict r00, const double* __restrict r10, const double* __restrict r20,
+    const double* __restrict r21, const double* __restrict r22, const double* __restrict r01,
+    const double* __restrict r11, double* __restrict ox, double* __restrict oy, double* __restrict oz, int n) {
+    for (int i = 0; i < n; ++i) {
+        double cy = std::sqrt(r22[i] * r22[i] + r21[i] * r21[i]);
+        bool regular = cy > kEps;
+        double ay = vec_atan2(-r20[i], cy);
+        // Both branches are computed; the selects keep the loop branch-free.
+        double ax = vec_atan2(r21[i], r22[i]);
+        double zy = regular ? r10[i] : -r01[i];
+        double zx = regular ? r00[i] : r11[i];
+        double az = vec_atan2(zy, zx);
+        ax = regular ? ax : 0.0;
+        double bx = ax - std::copysign(kPi, ax);
+        double by = std::copysign(kPi, ay) - ay;
+        double bz = az - std::copysign(kPi, az);
+        double n1 = std::fabs(ax) + std::fabs(ay) + std::fabs(az);
+        double n2 = std::fabs(bx) + std::fabs(by) + std::fabs(bz);
+        bool second = regular && n1 > n2;
+        ox[i] = -(second ? bx : ax) * kRadToDeg;
+        oy[i] = -(second ? by : ay) * kRadToDeg;
+        oz[i] = -(second ? bz : az) * kRadToDeg;
+    }
+}
+
+}  // namespace
+
 void solve_angles(const HandTrack& track, const std::array<Mat3, kHandNodes>& A, std::vector<double>& out) {
     const auto& parents = hand_node_parents();
     const std::size_t frames = static_cast<std::size_t>(track.frames());
     out.assign(frames * kHandNodes * 3, 0.0);
+    auto block = std::make_unique<Block>();
+    Block& b = *block;
     // M_n = A_n * B_n^T for every node with a basis; row-major 9 doubles.
     alignas(64) double M[kHandNodes][9];
     for (int i = 0; i < 9; ++i) M[0][i] = (i % 4 == 0) ? 1.0 : 0.0;
-    for (std::size_t f = 0; f < frames; ++f) {
-        const Mat3* B = track.bases[f].data();
-        for (int j = 0; j < kJoints.count; ++j) {
-            int n = kJoints.nodes[j];
-            const double(*a)[3] = A[n].m;
-            const double(*b)[3] = B[n].m;
-            for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 3; ++c)
-                    M[n][r * 3 + c] = a[r][0] * b[c][0] + a[r][1] * b[c][1] + a[r][2] * b[c][2];
-        }
-        double* o = out.data() + f * kHandNodes * 3;
-        for (int j = 0; j < kJoints.count; ++j) {
-            int n = kJoints.nodes[j];
-            const double* mj = M[n];
-            const double* mp = M[parents[static_cast<std::size_t>(n)]];
-            // R[a][b] = row a of M_j . row b of M_p
-            auto R = [&](int ra, int rb) {
-                return mj[ra * 3] * mp[rb * 3] + mj[ra * 3 + 1] * mp[rb * 3 + 1] + mj[ra * 3 + 2] * mp[rb * 3 + 2];
-            };
-            double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
-            double cy = std::sqrt(r22 * r22 + r21 * r21);
-            double ax, ay, az;
-            ay = fast_atan2(-r20, cy);
-            if (cy > kEps) {
-                ax = fast_atan2(r21, r22);
-                az = fast_atan2(R(1, 0), R(0, 0));
-                // The second solution is the first shifted by pi: compare L1 norms.
-                double bx = ax - std::copysign(kPi, ax);
-                double by = std::copysign(kPi, ay) - ay;
-                double bz = az - std::copysign(kPi, az);
-                double n1 = std::fabs(ax) + std::fabs(ay) + std::fabs(az);
-                double n2 = std::fabs(bx) + std::fabs(by) + std::fabs(bz);
-                if (n1 > n2) {
-                    ax = bx;
-                    ay = by;
-                    az = bz;
-                }
-            } else {
-                ax = 0.0;
-                az = fast_atan2(-R(0, 1), R(1, 1));
+    const int nj = kJoints.count;
+    for (std::size_t f0 = 0; f0 < frames; f0 += kBlockFrames) {
+        const int nf = static_cast<int>(std::min<std::size_t>(kBlockFrames, frames - f0));
+        for (int bf = 0; bf < nf; ++bf) {
+            const Mat3* B = track.bases[f0 + static_cast<std::size_t>(bf)].data();
+            for (int j = 0; j < nj; ++j) {
+                int n = kJoints.nodes[j];
+                const double(*a)[3] = A[n].m;
+                const double(*bb)[3] = B[n].m;
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 3; ++c)
+                        M[n][r * 3 + c] = a[r][0] * bb[c][0] + a[r][1] * bb[c][1] + a[r][2] * bb[c][2];
             }
-            double* oj = o + n * 3;
-            oj[0] = -ax * kRadToDeg;
-            oj[1] = -ay * kRadToDeg;
-            oj[2] = -az * kRadToDeg;
+            for (int j = 0; j < nj; ++j) {
+                int n = kJoints.nodes[j];
+                const double* mj = M[n];
+                const double* mp = M[parents[static_cast<std::size_t>(n)]];
+                // R[a][b] = row a of M_j . row b of M_p
+                auto R = [&](int ra, int rb) {
+                    return mj[ra * 3] * mp[rb * 3] + mj[ra * 3 + 1] * mp[rb * 3 + 1] + mj[ra * 3 + 2] * mp[rb * 3 + 2];
+                };
+                int i = bf * nj + j;
+                b.r00[i] = R(0, 0);
+                b.r10[i] = R(1, 0);
+                b.r20[i] = R(2, 0);
+                b.r21[i] = R(2, 1);
+                b.r22[i] = R(2, 2);
+                b.r01[i] = R(0, 1);
+                b.r11[i] = R(1, 1);
+            }
+        }
+        cardan_block(b.r00, b.r10, b.r20, b.r21, b.r22, b.r01, b.r11, b.ox, b.oy, b.oz, nf * nj);
+        for (int bf = 0; bf < nf; ++bf) {
+            double* o = out.data() + (f0 + static_cast<std::size_t>(bf)) * kHandNodes * 3;
+            for (int j = 0; j < nj; ++j) {
+                int i = bf * nj + j;
+                double* oj = o + kJoints.nodes[j] * 3;
+                oj[0] = b.ox[i];
+                oj[1] = b.oy[i];
+                oj[2] = b.oz[i];
+            }
         }
     }
 }
