@@ -41,7 +41,8 @@ target_compile_definitions(rosemotion_engine PRIVATE
 file(GLOB ROSEMOTION_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(rosemotion ${ROSEMOTION_APP_SOURCES})
 target_link_libraries(rosemotion PRIVATE rosemotion_engine CLI11::CLI11 rosemotion_warnings)
-target_compile_definitions(rosemotion PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rosemotion PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}"
+  ROSEMOTION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_target_properties(rosemotion PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Assets next to the executable, so an installed or copied build finds them.

@@ -1,8 +1,145 @@
+// `rosemotion bench`: solver frames/s (fast and plain, with their largest
+// difference), BVH read/write MB/s on a generated 40 MB file, and the same
+// file through `assimp info` in the same run.
 #include "commands.hpp"
 
+#include "rosemotion/bvh_bench.hpp"
+#include "rosemotion/hand_skeleton.hpp"
+#include "rosemotion/leap_recording.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fcntl.h>
+#include <spawn.h>
+#include <thread>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
 namespace rosemotion::app {
-void add_bench_command(CLI::App& app, CommandRunner& run) {
-    auto* cmd = app.add_subcommand("bench", "Measure the solver and the BVH reader and writer");
-    cmd->callback([&run] { run = [] { return 1; }; });
+
+namespace {
+
+struct BenchArgs {
+    std::string recording = std::string(ROSEMOTION_SOURCE_DIR) + "/assets/pinch-57fps.json.lz";
+    std::string walk = std::string(ROSEMOTION_SOURCE_DIR) + "/tests/data/corpus/bvh/pymo_walk.bvh";
+    std::string workdir;
+    int bvh_frames = 72000;
+    double min_seconds = 1.0;
+    bool skip_assimp = false;
+};
+
+double now_s() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+// Runs a program (argument vector, no shell) with its output discarded;
+// returns the wall time, or -1 if it could not run or failed.
+double time_program(const std::vector<std::string>& argv) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    pid_t pid;
+    double t0 = now_s();
+    int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) return -1;
+    int status = 0;
+    waitpid(pid, &status, 0);
+    double t = now_s() - t0;
+    return (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? t : -1;
+}
+
+int run_bench(const BenchArgs& a) {
+    std::printf("rosemotion bench (single thread, %u hardware threads on this machine)\n\n",
+                std::thread::hardware_concurrency());
+    // ---- solver -------------------------------------------------------------
+    Take take = read_leap_recording(a.recording);
+    SolveOptions opt;
+    HandTrack one = extract_hand_track(take, opt);
+    HandTrack track = one;
+    while (track.frames() < 100000) {
+        track.bases.insert(track.bases.end(), one.bases.begin(), one.bases.end());
+        track.timestamps_us.insert(track.timestamps_us.end(), one.timestamps_us.begin(), one.timestamps_us.end());
+    }
+    std::printf("solver: %s, %d frames, repeated to %d frames per pass\n", a.recording.c_str(), one.frames(),
+                track.frames());
+    for (auto mode : {ReferenceMode::FirstFrame, ReferenceMode::AnyBodyHorizontal}) {
+        auto A = reference_bases(one, mode);
+        std::vector<double> fast, plain;
+        auto measure = [&](auto&& fn, std::vector<double>& out) {
+            fn(track, A, out);  // warm-up
+            int passes = 0;
+            double t0 = now_s(), el = 0;
+            do {
+                fn(track, A, out);
+                ++passes;
+                el = now_s() - t0;
+            } while (el < a.min_seconds);
+            return passes * static_cast<double>(track.frames()) / el;
+        };
+        double fps_fast = measure(solve_angles, fast);
+        double fps_plain = measure(solve_angles_reference, plain);
+        double worst = 0;
+        for (std::size_t i = 0; i < fast.size(); ++i) worst = std::max(worst, std::fabs(fast[i] - plain[i]));
+        std::printf("  %-19s fast %12.0f frames/s   plain %10.0f frames/s   (x%.2f)   max |fast-plain| %.2e deg   "
+                    "[target >= 1,000,000 frames/s at <= 1e-6 deg: %s]\n",
+                    to_string(mode), fps_fast, fps_plain, fps_fast / fps_plain, worst,
+                    fps_fast >= 1e6 && worst <= 1e-6 ? "met" : "NOT met");
+    }
+    // ---- BVH ------------------------------------------------------------------
+    std::string dir = a.workdir.empty() ? std::filesystem::temp_directory_path().string() + "/rosemotion-bench-" +
+                                              std::to_string(getpid())
+                                        : a.workdir;
+    std::filesystem::create_directories(dir);
+    std::string big = dir + "/walk-" + std::to_string(a.bvh_frames) + ".bvh";
+    BvhBenchResult b = bench_bvh(a.walk, a.bvh_frames, big);
+    std::printf("\nBVH: %s repeated to %d frames = %.1f MB (%s)\n", a.walk.c_str(), b.frames, b.mb, big.c_str());
+    std::printf("  read  %8.1f MB/s   [target >= 300 MB/s: %s]\n", b.read_mb_s, b.read_mb_s >= 300 ? "met" : "NOT met");
+    std::printf("  write %8.1f MB/s   [target >= 200 MB/s: %s]\n", b.write_mb_s,
+                b.write_mb_s >= 200 ? "met" : "NOT met");
+    if (!a.skip_assimp) {
+        double best = -1;
+        for (int i = 0; i < 3; ++i) {
+            double t = time_program({"assimp", "info", big});
+            if (t < 0) {
+                best = -1;
+                break;
+            }
+            best = best < 0 ? t : std::min(best, t);
+        }
+        if (best < 0) {
+            std::printf("  assimp info: could not run (is assimp-utils installed? scripts/setup.sh installs it)\n");
+        } else {
+            double mbs = b.mb / best;
+            std::printf("  assimp info %.3f s = %.1f MB/s (whole command)   ours/assimp read x%.1f   "
+                        "[target >= 10x: %s]\n",
+                        best, mbs, b.read_mb_s / mbs, b.read_mb_s / mbs >= 10 ? "met" : "NOT met");
+        }
+    }
+    if (a.workdir.empty()) std::filesystem::remove_all(dir);
+    return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, CommandRunner& run) {
+    auto* cmd = app.add_subcommand("bench", "Measure the solver and the BVH reader and writer (prints figures)");
+    auto a = std::make_shared<BenchArgs>();
+    cmd->add_option("--recording", a->recording, "Leap recording for the solver")->capture_default_str();
+    cmd->add_option("--walk", a->walk, "BVH whose frames are repeated for the 40 MB file")->capture_default_str();
+    cmd->add_option("--bvh-frames", a->bvh_frames, "frames in the generated BVH")->capture_default_str();
+    cmd->add_option("--seconds", a->min_seconds, "minimum measuring time per solver figure")->capture_default_str();
+    cmd->add_option("--workdir", a->workdir, "keep the generated BVH in this folder");
+    cmd->add_flag("--no-assimp", a->skip_assimp, "do not time assimp");
+    cmd->callback([&run, a] { run = [a] { return run_bench(*a); }; });
+}
+
 }  // namespace rosemotion::app
