@@ -100,7 +100,65 @@ Outcome try_decode(const std::string& in, std::string* out = nullptr) {
     }
 }
 
+// Builds an lz-string stream by hand: values written LSB-first into an
+// MSB-first bit stream, padded to 16-bit units, then base64.
+class StreamBuilder {
+public:
+    StreamBuilder& put(std::uint32_t value, int nbits) {
+        for (int i = 0; i < nbits; ++i, value >>= 1) bits_.push_back(value & 1);
+        return *this;
+    }
+    std::string base64() const {
+        std::vector<bool> b = bits_;
+        while (b.size() % 16) b.push_back(false);
+        std::string bytes;
+        for (std::size_t i = 0; i < b.size(); i += 8) {
+            int v = 0;
+            for (int k = 0; k < 8; ++k) v = (v << 1) | (b[i + static_cast<std::size_t>(k)] ? 1 : 0);
+            bytes.push_back(static_cast<char>(v));
+        }
+        static const char a[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        std::string out;
+        for (std::size_t i = 0; i < bytes.size(); i += 3) {
+            const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+            std::uint32_t v = 0;
+            for (std::size_t k = 0; k < 3; ++k)
+                v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+            for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? a[(v >> (18 - 6 * k)) & 63] : '=');
+        }
+        return out;
+    }
+
+private:
+    std::vector<bool> bits_;
+};
+
 }  // namespace
+
+TEST_CASE("lzstring: hand-built streams") {
+    // First code (2 bits) 1 = 16-bit literal; later codes are 3 bits wide.
+    CHECK(lz_decompress_base64(StreamBuilder().put(2, 2).base64()) == "");
+    CHECK(lz_decompress_base64(StreamBuilder().put(0, 2).put('A', 8).put(2, 3).base64()) == "A");
+    // A lone surrogate becomes U+FFFD; a pair becomes one 4-byte code point.
+    CHECK(lz_decompress_base64(StreamBuilder().put(1, 2).put(0xD800, 16).put(2, 3).base64()) == "\xEF\xBF\xBD");
+    CHECK(lz_decompress_base64(StreamBuilder().put(1, 2).put(0xD83D, 16).put(1, 3).put(0xDE00, 16).put(2, 3).base64()) ==
+          "\xF0\x9F\x98\x80");
+    // "A", then code 4 (= the entry being defined, w + w[0] = "AA"), end.
+    CHECK(lz_decompress_base64(StreamBuilder().put(0, 2).put('A', 8).put(4, 3).put(2, 3).base64()) == "AAA");
+    // Code 5 is beyond the dictionary (size 4 after the first literal).
+    try {
+        (void)lz_decompress_base64(StreamBuilder().put(0, 2).put('A', 8).put(5, 3).put(2, 3).base64());
+        FAIL("accepted a code beyond the dictionary");
+    } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        CHECK(what.find("beyond dictionary") != std::string::npos);
+        CHECK(what.find("offset 1") != std::string::npos);  // bit 10 is in the second character
+    }
+    CHECK_THROWS_AS(lz_decompress_base64(StreamBuilder().put(3, 2).base64()), std::invalid_argument);
+    // No end marker: the stream runs out of bits.
+    CHECK_THROWS_AS(lz_decompress_base64(StreamBuilder().put(0, 2).put('A', 8).put(3, 3).base64()),
+                    std::invalid_argument);
+}
 
 TEST_CASE("lzstring: every corpus .json.lz decodes; pinch-57fps is byte-identical") {
     const auto files = testutil::list_dir(testutil::data("corpus/leap"), ".lz");

@@ -197,7 +197,8 @@ public:
 
 private:
     void reserve(std::size_t want) {
-        if (want > buf_.size()) buf_.resize(std::max(want, buf_.size() * 2));
+        // The caller keeps want <= kMaxOutputUnits; so does the doubling.
+        if (want > buf_.size()) buf_.resize(std::max(want, std::min(buf_.size() * 2, kMaxOutputUnits)));
     }
     std::basic_string<Unit> buf_;
     std::size_t n_ = 0;
