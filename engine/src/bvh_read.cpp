@@ -16,9 +16,39 @@
 #include <cstdint>
 #include <unordered_set>
 
+#include <sys/mman.h>
+
 namespace rosemotion {
 
 namespace {
+
+/// Asks for transparent huge pages on a large buffer before its first touch:
+/// faulting in 4 KiB pages one by one dominated the read time (~10 us per
+/// fault on virtual machines; 40 MB of values is 10,000 faults).
+void advise_huge_pages(const void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+    if (bytes < 4 * huge) return;
+    std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+    std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+/// resize() with the huge-page hint when the vector has to reallocate.
+void grow_values(std::vector<double>& v, std::size_t n) {
+    if (n > v.capacity()) {
+        std::vector<double> fresh;
+        fresh.reserve(n);
+        advise_huge_pages(fresh.data(), n * sizeof(double));
+        fresh.assign(v.begin(), v.end());
+        v.swap(fresh);
+    }
+    v.resize(n);
+}
 
 inline bool is_eol(char c) { return c == '\n' || c == '\r'; }
 inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
@@ -68,15 +98,45 @@ bool parse_channel(std::string_view tok, Channel& out) {
     return false;
 }
 
+constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
 /// Parses one number that must end at whitespace or `end`. Returns the end
 /// of the number, or nullptr when the text there is not a number.
+/// Plain decimals of at most 15 digits (what BVH files hold) take Clinger's
+/// fast path: the digits m < 10^15 and 10^k (k <= 15) are exact doubles, so
+/// m / 10^k is correctly rounded, the same value fast_float returns. All
+/// other forms (exponents, long mantissas, inf/nan) go to fast_float.
 inline const char* scan_number(const char* p, const char* end, double& v) {
     const char* s = p;
-    if (*s == '+') {  // fast_float 3.x does not take a leading '+'
+    bool neg = false;
+    if (*s == '-') {
+        neg = true;
         ++s;
-        if (s == end || !(is_digit(*s) || *s == '.')) return nullptr;
+    } else if (*s == '+') {
+        ++s;
     }
-    auto r = fast_float::from_chars(s, end, v);
+    const char* q = s;
+    std::uint64_t m = 0;
+    while (q < end && is_digit(*q)) m = m * 10 + static_cast<unsigned>(*q++ - '0');
+    std::ptrdiff_t digits = q - s, decimals = 0;
+    if (q < end && *q == '.') {
+        const char* f = ++q;
+        while (q < end && is_digit(*q)) m = m * 10 + static_cast<unsigned>(*q++ - '0');
+        decimals = q - f;
+        digits += decimals;
+    }
+    if (digits > 0 && digits <= 15 && (q == end || is_space(*q))) {
+        double x = static_cast<double>(m) / kPow10[decimals];
+        v = neg ? -x : x;
+        return q;
+    }
+    // General case. fast_float 3.x does not take a leading '+'.
+    if (*p == '+') {
+        ++p;
+        if (p == end || !(is_digit(*p) || *p == '.')) return nullptr;
+    }
+    auto r = fast_float::from_chars(p, end, v);
     if (r.ec != std::errc() || (r.ptr != end && !is_space(*r.ptr))) return nullptr;
     return r.ptr;
 }
@@ -157,17 +217,27 @@ private:
         return std::string(j.parent < 0 ? "ROOT" : "JOINT") + " '" + j.name + "'";
     }
 
-    double number_token(const std::string& what) {
-        std::string_view tok = next_token();
+    /// Token on the current line (empty at the end of the line).
+    std::string_view token_on_line() {
+        skip_blank();
+        if (p_ < end_ && is_eol(*p_)) return {p_, 0};
+        return next_token();
+    }
+    static std::string quote_on_line(std::string_view tok, const char* end) {
+        return tok.empty() && tok.data() != end ? std::string("end of line") : quote(tok);
+    }
+
+    double number_token(const std::string& what, bool same_line = false) {
+        std::string_view tok = same_line ? token_on_line() : next_token();
         double v = 0;
         if (tok.empty() || !scan_number(tok.data(), end_, v))
-            fail(tok.data(), "expected " + what + ", found " + quote(tok));
+            fail(tok.data(), "expected " + what + ", found " + quote_on_line(tok, end_));
         if (!std::isfinite(v)) fail(tok.data(), "expected a finite number for " + what + ", found " + quote(tok));
         return v;
     }
 
-    std::int64_t integer_token(const std::string& what, std::int64_t max) {
-        std::string_view tok = next_token();
+    std::int64_t integer_token(const std::string& what, std::int64_t max, bool same_line = false) {
+        std::string_view tok = same_line ? token_on_line() : next_token();
         std::size_t i = (!tok.empty() && tok[0] == '+') ? 1 : 0;
         std::int64_t v = 0;
         bool ok = i < tok.size();
@@ -181,7 +251,7 @@ private:
                 fail(tok.data(), "expected " + what + " of at most " + std::to_string(max) + ", found " + quote(tok));
             }
         }
-        if (!ok) fail(tok.data(), "expected " + what + " (a non-negative integer), found " + quote(tok));
+        if (!ok) fail(tok.data(), "expected " + what + " (a non-negative integer), found " + quote_on_line(tok, end_));
         return v;
     }
 
@@ -324,7 +394,7 @@ private:
         skip_blank();
         if (p_ >= end_ || *p_ != ':') fail(p_, "expected ':' after 'Frames', found " + quote(peek_token()));
         ++p_;
-        std::int64_t declared = integer_token("a frame count", INT_MAX);
+        std::int64_t declared = integer_token("a frame count", INT_MAX, true);
         // Frame Time: t
         skip_space();
         const char* time_at = p_;
@@ -343,7 +413,7 @@ private:
         skip_blank();
         if (p_ >= end_ || *p_ != ':') fail(p_, "expected ':' after 'Frame Time', found " + quote(peek_token()));
         ++p_;
-        m.frame_time_s = number_token("the frame time in seconds");
+        m.frame_time_s = number_token("the frame time in seconds", true);
         if (!(m.frame_time_s > 0)) warn(time_at, "Frame Time is not positive");
         skip_blank();
         if (p_ < end_ && !is_eol(*p_))
@@ -369,14 +439,14 @@ private:
         std::int64_t possible = static_cast<std::int64_t>(end - p) / (2 * C) + 1;
         std::int64_t cap = std::max<std::int64_t>(1, std::min(declared, possible));
         std::vector<double>& values = m.values;
-        values.resize(static_cast<std::size_t>(cap * C));
+        grow_values(values, static_cast<std::size_t>(cap * C));
         std::int64_t n = 0;
         for (;;) {
             while (p < end && is_space(*p)) ++p;  // line ends and blank lines
             if (p == end) break;
             if (n == cap) {
                 cap = std::max(cap + 1, std::min(possible, cap * 2));
-                values.resize(static_cast<std::size_t>(cap * C));
+                grow_values(values, static_cast<std::size_t>(cap * C));
             }
             const char* line_start = p;
             double* row = values.data() + n * C;

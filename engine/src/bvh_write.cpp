@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include <sys/mman.h>
+
 namespace rosemotion {
 
 namespace {
@@ -70,6 +72,33 @@ inline char* fixed_fast(char* o, double x) {
     return o;
 }
 
+/// Transparent huge pages for a large output buffer before its first touch
+/// (as in bvh_read.cpp: 4 KiB page faults dominated the write time on VMs).
+void advise_huge_pages(const void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+    if (bytes < 4 * huge) return;
+    std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+    std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+    (void)p;
+    (void)bytes;
+#endif
+}
+
+/// s.resize(n), reallocating with the huge-page hint when it grows.
+void grow_string(std::string& s, std::size_t n) {
+    if (n > s.capacity()) {
+        std::string fresh;
+        fresh.reserve(n);
+        advise_huge_pages(fresh.data(), n);
+        fresh.append(s);
+        s.swap(fresh);
+    }
+    s.resize(n);
+}
+
 bool valid_identifier_char(char c, bool first) {
     if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_') return true;
     return !first && c >= '0' && c <= '9';
@@ -82,14 +111,14 @@ struct Out {
     char* lim;
     explicit Out(std::string& str, std::size_t reserve) : s(str) {
         std::size_t pos = s.size();
-        s.resize(pos + reserve);
+        grow_string(s, pos + reserve);
         p = s.data() + pos;
         lim = s.data() + s.size();
     }
     void ensure(std::size_t n) {
         if (static_cast<std::size_t>(lim - p) >= n) return;
         std::size_t pos = static_cast<std::size_t>(p - s.data());
-        s.resize(std::max(s.size() * 2, pos + n + 4096));
+        grow_string(s, std::max(s.size() * 2, pos + n + 4096));
         p = s.data() + pos;
         lim = s.data() + s.size();
     }
