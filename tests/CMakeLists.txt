@@ -20,3 +20,16 @@ foreach(tier core io interop)
   add_test(NAME ${tier} COMMAND test_${tier})
   set_tests_properties(${tier} PROPERTIES LABELS ${tier} TIMEOUT 900)
 endforeach()
+
+# The interop tier also reads the files we write with the assimp library
+# (Debian libassimp-dev, installed by scripts/setup.sh). Without it the
+# interop tests fail with a message saying so; other tiers are unaffected.
+if(TARGET test_interop)
+  find_package(assimp CONFIG QUIET)
+  if(assimp_FOUND)
+    target_link_libraries(test_interop PRIVATE assimp::assimp)
+    target_compile_definitions(test_interop PRIVATE ROSEMOTION_HAVE_ASSIMP=1)
+  else()
+    message(WARNING "libassimp-dev not found: the interop tests will fail (run scripts/setup.sh)")
+  endif()
+endif()
