@@ -610,17 +610,12 @@ TEST_CASE("interop: pinch-57fps solved (AnyBody horizontal reference) -> BVH, re
     check_pinch(ReferenceMode::AnyBodyHorizontal);
 }
 
-// KNOWN BUG (writer, position mode): every OFFSET of a position-mode file is
-// 0 (needed so three.js, which adds OFFSET to the channel values, agrees), the
-// End Sites included. assimp builds its placeholder skeleton mesh from the
-// OFFSETs; with all of them 0 the mesh is entirely degenerate and
-// aiProcess_FindInvalidData (in aiProcessPreset_TargetRealtime_Quality and
-// _MaxQuality, which `assimp info` uses) drops it: "ERROR: Failed to load
-// file: No meshes remaining", exit 3. Raw imports (the library checks above)
-// load fine. A non-zero OFFSET on the five End Sites (not animated, read the
-// same way by every reader) makes every preset load. should_fail: this case
-// reports a failure as expected and turns red once the writer is fixed.
-TEST_CASE("interop: assimp CLI loads position-mode BVH (known bug: all-zero OFFSETs)" * doctest::should_fail()) {
+// Position-mode files carry OFFSET 0 on every joint (so three.js, which adds
+// OFFSET to the channel values, agrees). assimp builds a placeholder skeleton
+// mesh from the OFFSETs and aiProcess_FindInvalidData (used by `assimp info`)
+// drops an all-degenerate one ("No meshes remaining"); the writer therefore
+// gives the five tip End Sites a 1 mm OFFSET. This case guards that.
+TEST_CASE("interop: assimp CLI loads position-mode BVH") {
     require_readers();
     for (ReferenceMode mode : {ReferenceMode::FirstFrame, ReferenceMode::AnyBodyHorizontal}) {
         const PinchFiles p = solve_pinch(mode, "interop_bvh_pinch_cli");

@@ -318,6 +318,13 @@ Motion to_motion(const SolveResult& result, BvhChannels channels) {
                 v[0] = t.x;
                 v[1] = t.y;
                 v[2] = t.z;
+                // The tip's End Site: 1 mm on along the distal bone (first
+                // frame). All-zero OFFSETs leave assimp's stand-in skeleton
+                // mesh empty, and its validation then rejects the file.
+                if (f == 0 && hand_node_is_end(n)) {
+                    Joint& end = m.skeleton.joints[static_cast<std::size_t>(idx[n]) + 1];
+                    end.offset = normalized(t);
+                }
             }
         }
     }
