@@ -9,7 +9,9 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <clocale>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -188,11 +190,7 @@ TEST_CASE("bvh FK of the formats.md good.bvh reference") {
     CHECK(r.motion.skeleton.joints[1].first_channel == 6);
     std::vector<JointPose> pose;
     forward_kinematics(r.motion, 0, pose);
-    CHECK(pose[0].position.x == doctest::Approx(1));
-    CHECK(pose[1].position.x == doctest::Approx(-2.536).epsilon(0).scale(1).epsilon(1e-3));
-    auto near = [](Vec3 a, Vec3 b) { return norm(a - b) < 1e-3 * std::sqrt(3.0); };
-    CHECK(near(pose[1].position, {-2.536, 8.124, 10.071}));
-    CHECK(near(pose[2].position, {-7.114, 9.811, 8.979}));
+    CHECK(pose[0].position == Vec3{1, 2, 3});
     for (int a = 0; a < 3; ++a) {
         CHECK(std::fabs(pose[1].position[a] - Vec3{-2.536, 8.124, 10.071}[a]) < 1e-3);
         CHECK(std::fabs(pose[2].position[a] - Vec3{-7.114, 9.811, 8.979}[a]) < 1e-3);
@@ -300,7 +298,8 @@ TEST_CASE("bvh malformed input: located errors") {
     CHECK_ERROR(good.substr(0, good.find("MOTION")), "16:1", "expected MOTION");
     CHECK_ERROR(replace(good, "Frame Time: 0.0333333\n", ""), "18:1", "'Frame Time:'");
     CHECK_ERROR(replace(good, "Frame Time: 0.0333333", "Frame Time:"), "18:12", "frame time");
-    CHECK_ERROR(replace(good, "Frames: 2\n", ""), "17:1", "'Frames:'");
+    CHECK_ERROR(replace(good, "Frames: 2\n", ""), "17:1", "expected 'Frames:' after MOTION, found 'Frame Time: 0.0333333'");
+    CHECK_ERROR(replace(good, "Frame Time:", "Frame Tme:"), "18:1", "found 'Frame Tme: 0.0333333'");
     CHECK_ERROR(replace(good, "Frames: 2", "Frames: two"), "17:9", "frame count");
     CHECK_ERROR(replace(good, "Frames: 2", "Frames: 99999999999"), "17:9", "at most");
     CHECK_ERROR(replace(good, "Frames: 2", "Frames 2"), "17:8", "':'");
@@ -516,10 +515,10 @@ TEST_CASE("bvh writer: refuses what no BVH can hold") {
     Motion nan = m;
     nan.frame(1)[7] = std::nan("");
     std::string e = message(nan);
-    CHECK(e.find("joint 'Arm' channel Xrotation in frame 1") != std::string::npos);
+    CHECK(e.find("joint 'Arm' channel Xrotation in frame 2 (index 1)") != std::string::npos);
     Motion inf = m;
     inf.frame(0)[0] = -HUGE_VAL;
-    CHECK(message(inf).find("joint 'Root' channel Xposition in frame 0") != std::string::npos);
+    CHECK(message(inf).find("joint 'Root' channel Xposition in frame 1 (index 0)") != std::string::npos);
     Motion off = m;
     off.skeleton.joints[1].offset.y = std::nan("");
     CHECK(message(off).find("OFFSET of joint 'Arm'") != std::string::npos);
@@ -658,14 +657,44 @@ TEST_CASE("bvh round trip of every corpus file") {
 
 TEST_CASE("bvh bench helper") {
     std::string dir = testutil::scratch_dir("bvh-bench");
-    auto r = bench_bvh(corpus("pymo_walk.bvh"), 3000, dir + "/walk3000.bvh", 1);
-    CHECK(r.frames == 3000);
-    CHECK(r.mb > 1.5);
+    // 15,000 frames (~8.5 MB) also take read_bvh's large-file path.
+    auto r = bench_bvh(corpus("pymo_walk.bvh"), 15000, dir + "/walk.bvh", 1);
+    CHECK(r.frames == 15000);
+    CHECK(r.mb > 8.4);
     CHECK(r.read_mb_s > 0);
     CHECK(r.write_mb_s > 0);
-    auto back = read_bvh(dir + "/walk3000.bvh");
-    CHECK(back.motion.frames == 3000);
+    CHECK(r.read_file_mb_s > 0);
+    CHECK(r.write_file_mb_s > 0);
+    CHECK_FALSE(std::filesystem::exists(dir + "/walk.bvh.rewritten.bvh"));
+    auto back = read_bvh(dir + "/walk.bvh");
+    CHECK(back.motion.frames == 15000);
     CHECK(back.warnings.empty());
-    MESSAGE("bench (3000 frames, build type of this binary): read " << r.read_mb_s << " MB/s, write " << r.write_mb_s
-                                                                     << " MB/s");
+    auto same = parse_bvh(read_file(dir + "/walk.bvh"), dir + "/walk.bvh");
+    CHECK(same.motion.values == back.motion.values);
+    auto walk = read_bvh(corpus("pymo_walk.bvh")).motion;
+    CHECK(std::equal(walk.values.begin(), walk.values.end(), back.motion.values.begin()));
+    MESSAGE("bench (15000 frames): parse " << r.read_mb_s << " MB/s, format " << r.write_mb_s << " MB/s, read_bvh "
+                                          << r.read_file_mb_s << " MB/s, write_bvh " << r.write_file_mb_s << " MB/s");
+}
+
+TEST_CASE("bvh reader: numbers are correctly rounded (equal strtod)") {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    const char* formats[] = {"%.4f", "%.6f", "%.15g", "%.17g", "%.3e", "%.16e", "%.0f", "%.10f", "%.20f"};
+    std::string text = replace(kGood, "Frames: 2", "Frames: 1");
+    text = text.substr(0, text.find("1 2 3 30"));
+    for (int i = 0; i < 3000; ++i) {
+        std::string line;
+        std::vector<double> expected;
+        char buf[128];
+        for (int k = 0; k < 9; ++k) {
+            double x = unit(rng) * std::pow(10.0, static_cast<int>(rng() % 24) - 10);
+            std::snprintf(buf, sizeof buf, formats[(i + k) % 9], x);
+            expected.push_back(std::strtod(buf, nullptr));
+            line += (k ? " " : "") + std::string(buf);
+        }
+        auto r = parse_bvh(text + line + "\n", "t.bvh");
+        REQUIRE(r.motion.values.size() == 9);
+        for (int k = 0; k < 9; ++k) CHECK_MESSAGE(r.motion.values[static_cast<std::size_t>(k)] == expected[static_cast<std::size_t>(k)], line);
+    }
 }

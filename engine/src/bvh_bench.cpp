@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
@@ -105,6 +106,23 @@ BvhBenchResult bench_bvh(const std::string& corpus_walk_bvh, int frames, const s
         best_write = std::min(best_write, seconds_since(t0));
     }
     r.written_mb = static_cast<double>(written.size()) / 1e6;
+    double best_read_file = 1e300, best_write_file = 1e300;
+    for (int k = 0; k < repeats; ++k) {
+        auto t0 = std::chrono::steady_clock::now();
+        BvhReadResult f = read_bvh(out_path);
+        best_read_file = std::min(best_read_file, seconds_since(t0));
+        if (f.motion.frames != frames) throw std::runtime_error("bench_bvh: " + out_path + " did not read back");
+    }
+    const std::string rewritten = out_path + ".rewritten.bvh";
+    for (int k = 0; k < repeats; ++k) {
+        auto t0 = std::chrono::steady_clock::now();
+        write_bvh(rewritten, parsed.motion);
+        best_write_file = std::min(best_write_file, seconds_since(t0));
+    }
+    std::error_code ec;
+    std::filesystem::remove(rewritten, ec);
+    r.read_file_mb_s = r.mb / best_read_file;
+    r.write_file_mb_s = r.written_mb / best_write_file;
     r.read_mb_s = r.mb / best_read;
     r.write_mb_s = r.written_mb / best_write;
     return r;

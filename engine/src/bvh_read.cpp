@@ -16,7 +16,11 @@
 #include <cstdint>
 #include <unordered_set>
 
+#include <cerrno>
+#include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace rosemotion {
 
@@ -213,8 +217,16 @@ private:
     std::string what_block(const Open& o) const {
         const auto& joints = res_.motion.skeleton.joints;
         const Joint& j = joints[static_cast<std::size_t>(o.joint)];
-        if (o.end_site) return "the End Site of '" + joints[static_cast<std::size_t>(j.parent)].name + "'";
-        return std::string(j.parent < 0 ? "ROOT" : "JOINT") + " '" + j.name + "'";
+        if (o.end_site) return "the End Site of " + quote(joints[static_cast<std::size_t>(j.parent)].name);
+        return std::string(j.parent < 0 ? "ROOT " : "JOINT ") + quote(j.name);
+    }
+    /// The rest of the line at `at`, quoted, for messages.
+    std::string quote_line(const char* at) const {
+        const char* e = at;
+        while (e < end_ && !is_eol(*e)) ++e;
+        while (e > at && is_blank(e[-1])) --e;
+        return e == at ? std::string(at == end_ ? "end of file" : "an empty line")
+                       : quote(std::string_view(at, static_cast<std::size_t>(e - at)));
     }
 
     /// Token on the current line (empty at the end of the line).
@@ -378,11 +390,7 @@ private:
     /// "Frames" / "Frame Time" style keyword followed by ':'.
     void expect_keyword_colon(const char* at, std::string_view word, const char* display) {
         std::string_view w = letters();
-        if (!iequals(w, word)) {
-            p_ = at;
-            std::string_view tok = next_token();
-            fail(at, std::string("expected '") + display + "', found " + quote(tok));
-        }
+        if (!iequals(w, word)) fail(at, std::string("expected '") + display + "' after MOTION, found " + quote_line(at));
     }
 
     void parse_motion() {
@@ -402,13 +410,9 @@ private:
         if (iequals(w, "Frame")) {
             skip_blank();
             w = letters();
-            if (!iequals(w, "Time")) {
-                p_ = time_at;
-                fail(time_at, "expected 'Frame Time:', found " + quote(next_token()));
-            }
+            if (!iequals(w, "Time")) fail(time_at, "expected 'Frame Time:', found " + quote_line(time_at));
         } else if (!iequals(w, "FrameTime")) {
-            p_ = time_at;
-            fail(time_at, "expected 'Frame Time:' after the Frames: line, found " + quote(next_token()));
+            fail(time_at, "expected 'Frame Time:' after the Frames: line, found " + quote_line(time_at));
         }
         skip_blank();
         if (p_ >= end_ || *p_ != ':') fail(p_, "expected ':' after 'Frame Time', found " + quote(peek_token()));
@@ -582,8 +586,49 @@ void name_end_sites(Skeleton& skeleton) {
 
 BvhReadResult parse_bvh(std::string_view text, const std::string& file) { return Reader(text, file).run(); }
 
+namespace {
+
+/// Reads a large regular file straight into a huge-page-advised buffer
+/// (read_file's 4 KiB-page growth costs as much as parsing on 40 MB files).
+/// Returns false for anything unusual; read_file then reads the file or
+/// reports the error in its words.
+bool read_large_file(const std::string& path, std::string& text) {
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    struct stat st {};
+    bool ok = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size >= (8 << 20);
+    if (ok) {
+        const std::size_t size = static_cast<std::size_t>(st.st_size);
+        text.reserve(size + 1);
+        advise_huge_pages(text.data(), size);
+        text.resize(size);
+        std::size_t got = 0;
+        char more[1 << 16];
+        for (;;) {
+            char* dst = got < size ? text.data() + got : more;
+            std::size_t room = got < size ? size - got : sizeof more;
+            ssize_t n = ::read(fd, dst, room);
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) {
+                ok = false;
+                break;
+            }
+            if (n == 0) break;
+            if (dst == more) text.append(more, static_cast<std::size_t>(n));  // the file grew
+            got += static_cast<std::size_t>(n);
+        }
+        if (ok && got < size) text.resize(got);
+    }
+    ::close(fd);
+    if (!ok) text.clear();
+    return ok;
+}
+
+}  // namespace
+
 BvhReadResult read_bvh(const std::string& path) {
-    std::string text = read_file(path);
+    std::string text;
+    if (!read_large_file(path, text)) text = read_file(path);
     return parse_bvh(text, path);
 }
 

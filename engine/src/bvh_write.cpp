@@ -223,8 +223,10 @@ void write_frames(Out& out, const Motion& m, const Plan& pl, const double* rows,
             char* q = fixed_fast<D>(o, x);
             if (!q) {
                 if (!std::isfinite(x))
-                    bad("value of " + joint_of_column(m, pl.column[k]) + " in frame " +
-                        std::to_string(rest_frame ? 0 : f) + " is not finite");
+                    bad("value of " + joint_of_column(m, pl.column[k]) +
+                        (rest_frame ? std::string(" in the rest pose")
+                                    : " in frame " + std::to_string(f + 1) + " (index " + std::to_string(f) + ")") +
+                        " is not finite");
                 out.p = o;
                 out.ensure(kSlowMax + (C - k) * kFastMax + 2);
                 o = out.p;
