@@ -26,21 +26,6 @@ namespace rosemotion {
 
 namespace {
 
-/// Asks for transparent huge pages on a large buffer before its first touch:
-/// faulting in 4 KiB pages one by one dominated the read time (~10 us per
-/// fault on virtual machines; 40 MB of values is 10,000 faults).
-void advise_huge_pages(const void* p, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-    constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
-    if (bytes < 4 * huge) return;
-    std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
-    std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
-    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
 
 /// resize() with the huge-page hint when the vector has to reallocate.
 void grow_values(std::vector<double>& v, std::size_t n) {

@@ -72,20 +72,6 @@ inline char* fixed_fast(char* o, double x) {
     return o;
 }
 
-/// Transparent huge pages for a large output buffer before its first touch
-/// (as in bvh_read.cpp: 4 KiB page faults dominated the write time on VMs).
-void advise_huge_pages(const void* p, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-    constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
-    if (bytes < 4 * huge) return;
-    std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
-    std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
-    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#else
-    (void)p;
-    (void)bytes;
-#endif
-}
 
 /// s.resize(n), reallocating with the huge-page hint when it grows.
 void grow_string(std::string& s, std::size_t n) {

@@ -1,11 +1,17 @@
 // File helpers: whole-file reads and atomic writes.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <string_view>
 
 namespace rosemotion {
+
+/// Asks for transparent huge pages on a large buffer before its first touch
+/// (no-op below 8 MB or where unsupported): faulting in 4 KiB pages one by
+/// one dominated BVH read and write times on virtual machines (~10 us each).
+void advise_huge_pages(const void* p, std::size_t bytes);
 
 /// Reads a whole file into a string. Throws InputError naming the file.
 std::string read_file(const std::string& path);
