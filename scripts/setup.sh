@@ -29,6 +29,10 @@ fi
 if [ -f "$here/tests/js/package.json" ]; then
   if [ ! -d "$here/tests/js/node_modules/three" ]; then
     echo "setup: npm packages for tests/js"
+    # Node keeps its own CA list; also trust the system's (a site CA there).
+    if [ -z "${NODE_EXTRA_CA_CERTS:-}" ] && [ -f /etc/ssl/certs/ca-certificates.crt ]; then
+      export NODE_EXTRA_CA_CERTS=/etc/ssl/certs/ca-certificates.crt
+    fi
     (cd "$here/tests/js" && npm ci --no-audit --no-fund --loglevel=error)
   fi
 fi
