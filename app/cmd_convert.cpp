@@ -2,10 +2,12 @@
 #include "input.hpp"
 
 #include "rosemotion/angles.hpp"
+#include "rosemotion/anyscript.hpp"
 #include "rosemotion/error.hpp"
 #include "rosemotion/hand_skeleton.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 namespace rosemotion::app {
@@ -35,25 +37,68 @@ bool parse_range(const std::string& s, int& first, int& last) {
 namespace {
 
 struct ConvertArgs {
-    std::string in, out, reference = "first-frame", channels = "rotation", range, hand = "right";
+    std::string in, out, reference = "first-frame", channels = "rotation", range, hand = "right", to;
     double fps = 0;
+    bool reference_given = false;   // --reference on the command line (the default differs for --to anybody)
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-int run_convert(const ConvertArgs& a) {
-    enum { Bvh, Csv } out_kind;
-    if (ends_with(a.out, ".bvh"))
+// The folder for --to anybody: created when missing; exit 2 when OUT is a file.
+bool prepare_anybody_dir(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+        std::fprintf(stderr, "rosemotion convert: %s exists and is not a folder (--to anybody writes a folder of "
+                             "interpolation files)\n", dir.c_str());
+        return false;
+    }
+    fs::create_directories(dir);
+    return true;
+}
+
+std::string range_note(const ConvertArgs& a) {
+    std::string n;
+    if (!a.range.empty()) n = "frames " + a.range + " of the accepted frames";
+    if (a.fps > 0) n += (n.empty() ? "" : ", ") + std::string("frame-rate limit ") + std::to_string(a.fps) + " fps";
+    return n;
+}
+
+int write_anybody(const ConvertArgs& a, const JointAngles& angles, const Skeleton& skeleton,
+                  const InterpolationHeader& header) {
+    std::vector<NamedText> files;
+    try {
+        files = format_interpolation_files(angles, skeleton, header);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(a.in, e.what());
+    }
+    if (!prepare_anybody_dir(a.out)) return 2;
+    write_files_together(a.out, files);
+    std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(),
+                angles.frames(), header.reference.c_str(), a.out.c_str(), files.size());
+    return 0;
+}
+
+int run_convert(ConvertArgs a) {
+    enum { Bvh, Csv, Anybody } out_kind;
+    if (a.to == "anybody")
+        out_kind = Anybody;
+    else if (a.to == "bvh")
+        out_kind = Bvh;
+    else if (a.to == "csv")
+        out_kind = Csv;
+    else if (ends_with(a.out, ".bvh"))
         out_kind = Bvh;
     else if (ends_with(a.out, ".csv"))
         out_kind = Csv;
     else {
-        std::fprintf(stderr, "rosemotion convert: cannot tell the output format of %s (use .bvh or .csv)\n",
-                     a.out.c_str());
+        std::fprintf(stderr, "rosemotion convert: cannot tell the output format of %s (use .bvh or .csv, or "
+                             "--to bvh|csv|anybody)\n", a.out.c_str());
         return 2;
     }
+    if (out_kind == Anybody && !a.reference_given) a.reference = "anybody-horizontal";
     int first = 0, last = 0;
     if (!a.range.empty() && !parse_range(a.range, first, last)) {
         std::fprintf(stderr, "rosemotion convert: --range %s: expected A:B with 1 <= A <= B\n", a.range.c_str());
@@ -74,6 +119,17 @@ int run_convert(const ConvertArgs& a) {
         } catch (const std::invalid_argument& e) {
             throw InputError(a.in, e.what());
         }
+        if (out_kind == Anybody) {
+            if (a.reference_given)
+                std::fprintf(stderr, "note: --reference does not apply to a BVH input: its stored angles are used\n");
+            InterpolationHeader h;
+            h.source = a.in;
+            h.reference = "angles as stored in the BVH channels";
+            std::string rn = range_note(a);
+            if (!rn.empty()) h.notes.push_back(rn);
+            h.notes.push_back("lengths from the BVH's rest offsets (position-mode: bone vectors of the first kept frame)");
+            return write_anybody(a, angles_of(m), hand_rest_skeleton(m, a.in, 0), h);
+        }
         if (out_kind == Bvh)
             write_bvh(a.out, m);
         else
@@ -91,6 +147,20 @@ int run_convert(const ConvertArgs& a) {
     opt.range_first = first;
     opt.range_last = last;
     SolveResult r = solve(take, opt);
+    if (out_kind == Anybody) {
+        InterpolationHeader h;
+        h.source = a.in;
+        h.reference = to_string(opt.reference);
+        std::string rn = range_note(a);
+        if (!rn.empty()) h.notes.push_back(rn);
+        if (r.track.arm_estimated)
+            h.notes.push_back("arm estimated (no arm data in the recording): wrist = mean of the metacarpal bases, "
+                              "elbow = wrist - 250 mm along the first hand direction (docs/pipeline.md 3); Wrist.any, "
+                              "Elbow.any and LowerArmLength depend on it");
+        if (take.info.bases_reconstructed)
+            h.notes.push_back("bone bases reconstructed from joint positions (the recording has none)");
+        return write_anybody(a, angles_of(r), r.skeleton, h);
+    }
     if (out_kind == Bvh)
         write_bvh(a.out, to_motion(r, a.channels == "position" ? BvhChannels::Position : BvhChannels::Rotation));
     else
@@ -103,11 +173,17 @@ int run_convert(const ConvertArgs& a) {
 }  // namespace
 
 void add_convert_command(CLI::App& app, CommandRunner& run) {
-    auto* cmd = app.add_subcommand("convert", "Convert a recording or BVH file to BVH or a CSV angle table");
+    auto* cmd = app.add_subcommand("convert", "Convert a recording or BVH file to BVH, a CSV angle table or AnyBody "
+                                              "interpolation files");
     auto a = std::make_shared<ConvertArgs>();
     cmd->add_option("IN", a->in, "Leap recording (.json, .json.lz, JSON lines) or BVH file")->required();
-    cmd->add_option("OUT", a->out, "output file; the extension picks the format: .bvh or .csv")->required();
-    cmd->add_option("--reference", a->reference, "reference pose for the angles")
+    cmd->add_option("OUT", a->out, "output file (the extension picks the format: .bvh or .csv) or, with --to anybody, "
+                                   "a folder")->required();
+    cmd->add_option("--to", a->to, "output format: bvh, csv or anybody (Finger1..5, Wrist, Elbow, TimeSeries and "
+                                   "FingerLength .any files into the folder OUT)")
+        ->check(CLI::IsMember({"bvh", "csv", "anybody"}));
+    auto* reference = cmd->add_option("--reference", a->reference,
+                                      "reference pose for the angles (default for --to anybody: anybody-horizontal)")
         ->check(CLI::IsMember({"first-frame", "anybody-horizontal", "anybody-vertical"}))
         ->capture_default_str();
     cmd->add_option("--channels", a->channels, "BVH channels: rotation (root 6, joints 3) or position (6 everywhere)")
@@ -117,7 +193,10 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--range", a->range, "keep accepted frames A..B (1-based, inclusive)");
     cmd->add_option("--hand", a->hand, "which hand to solve")->check(CLI::IsMember({"right", "left"}))->capture_default_str();
-    cmd->callback([&run, a] { run = [a] { return run_convert(*a); }; });
+    cmd->callback([&run, a, reference] {
+        a->reference_given = reference->count() > 0;
+        run = [a] { return run_convert(*a); };
+    });
 }
 
 }  // namespace rosemotion::app
