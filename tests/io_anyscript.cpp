@@ -464,6 +464,34 @@ TEST_CASE("anyscript reader: malformed input gives file:line:column: expected ..
     }
 }
 
+TEST_CASE("anyscript reader: truncated and mutated corpus text never crashes; accepted text round-trips") {
+    const std::string chars = "{};,='/*-+.e#\"@\n 0x";
+    unsigned seed = 12345;
+    auto rnd = [&] { return seed = seed * 1103515245u + 12345u, (seed >> 8) & 0xffffff; };
+    int accepted = 0, rejected = 0;
+    auto probe = [&](const std::string& t) {
+        try {
+            AnyScriptModel m = parse_anyscript(t, "fuzz.any");
+            CHECK(format_anyscript(m) == t);
+            ++accepted;
+        } catch (const InputError& e) {
+            CHECK(std::string(e.what()).rfind("fuzz.any:", 0) == 0);
+            ++rejected;
+        }
+    };
+    for (auto& path : testutil::list_dir(kCorpus, ".any")) {
+        std::string text = read_file(path);
+        for (std::size_t cut = 0; cut < text.size(); cut += 41) probe(text.substr(0, cut));
+        for (int k = 0; k < 150; ++k) {
+            std::string t = text;
+            for (int m = 0; m < 3; ++m) t[rnd() % t.size()] = chars[rnd() % chars.size()];
+            probe(t);
+        }
+    }
+    CHECK(accepted > 0);
+    CHECK(rejected > 0);
+}
+
 TEST_CASE("anyscript cut: the corpus folder cut to a range, everything else unchanged") {
     for (auto [first, last] : std::vector<std::pair<int, int>>{{11, 60}, {0, 100}, {150, 0}, {1, 203}}) {
         CAPTURE(first);

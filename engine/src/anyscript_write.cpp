@@ -44,6 +44,25 @@ std::string one_line(const std::string& s) {
     return o;
 }
 
+// "// text" wrapped at about 100 columns on word boundaries.
+std::string comment_lines(const std::string& text) {
+    constexpr std::size_t kWidth = 100;
+    std::string out, line = "//";
+    std::size_t p = 0;
+    while (p < text.size()) {
+        std::size_t e = text.find(' ', p);
+        if (e == std::string::npos) e = text.size();
+        std::string word = text.substr(p, e - p);
+        if (line.size() > 4 && line.size() + 1 + word.size() > kWidth) {
+            out += line + "\n";
+            line = "//  ";
+        }
+        line += " " + word;
+        p = e + 1;
+    }
+    return out + line + "\n";
+}
+
 HandType side_of(const Skeleton& sk) {
     if (sk.find("RightHand") >= 0) return HandType::Right;
     if (sk.find("LeftHand") >= 0) return HandType::Left;
@@ -134,7 +153,7 @@ std::vector<NamedText> format_interpolation_files(const JointAngles& angles, con
                          "// Reference: " + one_line(header.reference) + "; " + facts + "; " +
                          (side == HandType::Left ? "left hand (mirrored to the right-hand convention)" : "right hand") +
                          "\n";
-    for (auto& note : header.notes) common += "// Note: " + one_line(note) + "\n";
+    for (auto& note : header.notes) common += comment_lines("Note: " + one_line(note));
     auto head = [&](const std::string& file, const std::string& what) {
         return "// " + file + ": " + what + "\n" + common;
     };
@@ -149,8 +168,9 @@ std::vector<NamedText> format_interpolation_files(const JointAngles& angles, con
                                 " (degrees, one value per frame)");
         const std::string j1 = F + "2", j2 = F + "3", j3 = F + "4";
         const std::string n1 = f == 0 ? "CMC" : "MCP", n2 = f == 0 ? "MCP" : "PIP", n3 = "DIP";
-        b.text += "// " + n1 + " = " + P + "Hand" + j1 + ", " + n2 + " = " + P + "Hand" + j2 + ", " + n3 + " = " + P +
-                  "Hand" + j3 + "; flexion = X, abduction = Y, deviation = Z rotation; every value negated\n\n";
+        b.text += comment_lines(n1 + " = " + P + "Hand" + j1 + ", " + n2 + " = " + P + "Hand" + j2 + ", " + n3 + " = " +
+                                P + "Hand" + j3 + "; flexion = X, abduction = Y, deviation = Z rotation; every value negated") +
+                  "\n";
         const std::string h = "Hand";
         if (f == 0) {
             b.vec("CMCFlexionVec", src.series(h + j1, 0, -1));
