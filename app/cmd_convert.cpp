@@ -61,8 +61,12 @@ bool prepare_anybody_dir(const std::string& dir) {
 
 std::string range_note(const ConvertArgs& a) {
     std::string n;
-    if (!a.range.empty()) n = "frames " + a.range + " of the accepted frames";
-    if (a.fps > 0) n += (n.empty() ? "" : ", ") + std::string("frame-rate limit ") + std::to_string(a.fps) + " fps";
+    if (!a.range.empty()) n = "frame range " + a.range + " (1-based, inclusive)";
+    if (a.fps > 0) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "frame-rate limit %g fps", a.fps);
+        n += (n.empty() ? "" : ", ") + std::string(buf);
+    }
     return n;
 }
 
@@ -127,7 +131,11 @@ int run_convert(ConvertArgs a) {
             h.reference = "angles as stored in the BVH channels";
             std::string rn = range_note(a);
             if (!rn.empty()) h.notes.push_back(rn);
-            h.notes.push_back("lengths from the BVH's rest offsets (position-mode: bone vectors of the first kept frame)");
+            bool position_mode = false;
+            for (auto& j : m.skeleton.joints)
+                for (Channel c : j.channels) position_mode = position_mode || (j.parent >= 0 && !is_rotation(c));
+            h.notes.push_back(position_mode ? "position-mode BVH: lengths from the bone vectors of the first kept frame"
+                                            : "lengths from the BVH's rest offsets (OFFSET)");
             return write_anybody(a, angles_of(m), hand_rest_skeleton(m, a.in, 0), h);
         }
         if (out_kind == Bvh)
