@@ -24,9 +24,13 @@ int count_lines(const std::string& s) {
 }  // namespace
 
 TEST_CASE("cli: --help on every subcommand") {
-    for (std::string sub : {"info", "convert", "bench"}) {
-        auto r = run({testutil::exe(), sub, "--help"});
-        CAPTURE(sub);
+    for (std::vector<std::string> sub : {std::vector<std::string>{"info"}, {"convert"}, {"bench"}, {"anybody"},
+                                         {"anybody", "cut"}}) {
+        std::vector<std::string> argv{testutil::exe()};
+        argv.insert(argv.end(), sub.begin(), sub.end());
+        argv.push_back("--help");
+        auto r = run(argv);
+        CAPTURE(sub.back());
         CHECK(r.exit_code == 0);
         CHECK(r.out.find("Usage") != std::string::npos);
     }
