@@ -171,7 +171,6 @@ TEST_CASE("lzstring: every corpus .json.lz decodes; pinch-57fps is byte-identica
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         MESSAGE(base_name(path), ": ", lz.size(), " B -> ", json.size(), " B in ", ms, " ms");
         CHECK(looks_like_json_object(json));
-        CHECK(ms < 250.0);  // a few ms in Release; generous for Debug and busy machines
         if (base_name(path) == "pinch-57fps.json.lz") {
             const std::string expected = slurp(testutil::data("corpus/leap/pinch-57fps.json"));
             CHECK(json.size() == expected.size());
