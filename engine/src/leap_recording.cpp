@@ -246,8 +246,9 @@ bool convert_frame(const json& f, Frame& out, ConvertStats& stats) {
     return true;
 }
 
+// `line_offset`: lines before `text` in the file (JSON-lines streams).
 [[noreturn]] void throw_json_error(const json::parse_error& e, std::string_view text, const std::string& name,
-                                   std::size_t base_offset, std::int64_t line_offset) {
+                                   std::int64_t line_offset) {
     std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     TextLocation loc = locate(text.data(), text.data() + at);
     std::string what = e.what();
@@ -256,7 +257,6 @@ bool convert_frame(const json& f, Frame& out, ConvertStats& stats) {
         auto colon = what.find(": ", pos);
         if (colon != std::string::npos) what = what.substr(colon + 2);
     }
-    (void)base_offset;
     throw InputError(name, "invalid JSON: " + what, loc.line + line_offset, loc.column);
 }
 
@@ -350,7 +350,7 @@ Take parse_leap_recording(std::string_view bytes, const std::string& name) {
             std::size_t nl = text.find('\n', first);
             if (nl != std::string_view::npos && e.byte > nl) json_lines = true;
         }
-        if (!json_lines) throw_json_error(e, text, name, 0, 0);
+        if (!json_lines) throw_json_error(e, text, name, 0);
     }
     if (json_lines) {
         take.info.format = "JSON lines of v6 frames";
@@ -367,7 +367,7 @@ Take parse_leap_recording(std::string_view bytes, const std::string& name) {
                 try {
                     j = json::parse(line);
                 } catch (const json::parse_error& e) {
-                    throw_json_error(e, line, name, pos, line_no - 1);
+                    throw_json_error(e, line, name, line_no - 1);
                 }
                 try {
                     Frame fr;

@@ -83,8 +83,8 @@ constexpr double determinant(const Mat3& a) {
 Mat3 rot_x_deg(double deg);
 Mat3 rot_y_deg(double deg);
 Mat3 rot_z_deg(double deg);
-/// Rotation for Euler angles applied intrinsically in the order given by
-/// `axes` (each 0 = X, 1 = Y, 2 = Z): R = R_axes[0](a0) * R_axes[1](a1) * ...
+/// Rotation about one axis (0 = X, 1 = Y, 2 = Z), degrees; a BVH joint's
+/// local rotation is the product of these in channel order.
 Mat3 rot_axis_deg(int axis, double deg);
 
 /// Quaternion (Hamilton, w last as in LeapC) to a basis (columns = axes).
