@@ -27,7 +27,10 @@ fi
 
 # npm packages for the independent-reader tests (three.js), from the lock file.
 if [ -f "$here/tests/js/package.json" ]; then
-  if [ ! -d "$here/tests/js/node_modules/three" ]; then
+  # npm writes node_modules/.package-lock.json; reinstall when the lock file
+  # has changed since (a package was added) or nothing is installed yet.
+  stamp="$here/tests/js/node_modules/.package-lock.json"
+  if [ ! -f "$stamp" ] || [ "$here/tests/js/package-lock.json" -nt "$stamp" ]; then
     echo "setup: npm packages for tests/js"
     # Node keeps its own CA list; also trust the system's (a site CA there).
     if [ -z "${NODE_EXTRA_CA_CERTS:-}" ] && [ -f /etc/ssl/certs/ca-certificates.crt ]; then
