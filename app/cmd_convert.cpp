@@ -1,5 +1,6 @@
 #include "commands.hpp"
 #include "input.hpp"
+#include "interpolation.hpp"
 
 #include "rosemotion/angles.hpp"
 #include "rosemotion/anyscript.hpp"
@@ -59,32 +60,6 @@ bool prepare_anybody_dir(const std::string& dir) {
     return true;
 }
 
-std::string range_note(const ConvertArgs& a) {
-    std::string n;
-    if (!a.range.empty()) n = "frame range " + a.range + " (1-based, inclusive)";
-    if (a.fps > 0) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "frame-rate limit %g fps", a.fps);
-        n += (n.empty() ? "" : ", ") + std::string(buf);
-    }
-    return n;
-}
-
-int write_anybody(const ConvertArgs& a, const JointAngles& angles, const Skeleton& skeleton,
-                  const InterpolationHeader& header) {
-    std::vector<NamedText> files;
-    try {
-        files = format_interpolation_files(angles, skeleton, header);
-    } catch (const std::invalid_argument& e) {
-        throw InputError(a.in, e.what());
-    }
-    if (!prepare_anybody_dir(a.out)) return 2;
-    write_files_together(a.out, files);
-    std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(),
-                angles.frames(), header.reference.c_str(), a.out.c_str(), files.size());
-    return 0;
-}
-
 int run_convert(ConvertArgs a) {
     enum { Bvh, Csv, Anybody } out_kind;
     if (a.to == "anybody")
@@ -114,6 +89,23 @@ int run_convert(ConvertArgs a) {
                              "anybody-vertical\n", a.reference.c_str());
         return 2;
     }
+    if (out_kind == Anybody) {
+        InterpolationRequest q;
+        q.in = a.in;
+        q.reference = *mode;
+        q.reference_given = a.reference_given;
+        q.hand = a.hand == "left" ? HandType::Left : HandType::Right;
+        q.fps = a.fps;
+        q.first = first;
+        q.last = last;
+        q.range_text = a.range;
+        InterpolationSet set = make_interpolation_files(q);
+        if (!prepare_anybody_dir(a.out)) return 2;
+        write_files_together(a.out, set.files);
+        std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(),
+                    set.frames, set.reference.c_str(), a.out.c_str(), set.files.size());
+        return 0;
+    }
     LoadedInput in = load_input(a.in);
     if (in.kind == InputKind::Bvh) {
         for (auto& w : in.bvh->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -122,21 +114,6 @@ int run_convert(ConvertArgs a) {
             m = select_frames(in.bvh->motion, a.fps, first, last);
         } catch (const std::invalid_argument& e) {
             throw InputError(a.in, e.what());
-        }
-        if (out_kind == Anybody) {
-            if (a.reference_given)
-                std::fprintf(stderr, "note: --reference does not apply to a BVH input: its stored angles are used\n");
-            InterpolationHeader h;
-            h.source = a.in;
-            h.reference = "angles as stored in the BVH channels";
-            std::string rn = range_note(a);
-            if (!rn.empty()) h.notes.push_back(rn);
-            bool position_mode = false;
-            for (auto& j : m.skeleton.joints)
-                for (Channel c : j.channels) position_mode = position_mode || (j.parent >= 0 && !is_rotation(c));
-            h.notes.push_back(position_mode ? "position-mode BVH: lengths from the bone vectors of the first kept frame"
-                                            : "lengths from the BVH's rest offsets (OFFSET)");
-            return write_anybody(a, angles_of(m), hand_rest_skeleton(m, a.in, 0), h);
         }
         if (out_kind == Bvh)
             write_bvh(a.out, m);
@@ -155,20 +132,6 @@ int run_convert(ConvertArgs a) {
     opt.range_first = first;
     opt.range_last = last;
     SolveResult r = solve(take, opt);
-    if (out_kind == Anybody) {
-        InterpolationHeader h;
-        h.source = a.in;
-        h.reference = to_string(opt.reference);
-        std::string rn = range_note(a);
-        if (!rn.empty()) h.notes.push_back(rn);
-        if (r.track.arm_estimated)
-            h.notes.push_back("arm estimated (no arm data in the recording): wrist = mean of the metacarpal bases, "
-                              "elbow = wrist - 250 mm along the first hand direction (docs/pipeline.md 3); Wrist.any, "
-                              "Elbow.any and LowerArmLength depend on it");
-        if (take.info.bases_reconstructed)
-            h.notes.push_back("bone bases reconstructed from joint positions (the recording has none)");
-        return write_anybody(a, angles_of(r), r.skeleton, h);
-    }
     if (out_kind == Bvh)
         write_bvh(a.out, to_motion(r, a.channels == "position" ? BvhChannels::Position : BvhChannels::Rotation));
     else

@@ -33,3 +33,13 @@ if(TARGET test_interop)
     message(WARNING "libassimp-dev not found: the interop tests will fail (run scripts/setup.sh)")
   endif()
 endif()
+
+# A stand-in AnyBodyCon for the `anybody run` tests (tests/tools/fake_anybodycon.cpp).
+add_executable(fake_anybodycon tools/fake_anybodycon.cpp)
+target_link_libraries(fake_anybodycon PRIVATE rosemotion_engine rosemotion_warnings)
+foreach(tier core io interop)
+  if(TARGET test_${tier})
+    add_dependencies(test_${tier} fake_anybodycon)
+    target_compile_definitions(test_${tier} PRIVATE ROSEMOTION_FAKE_ANYBODYCON="$<TARGET_FILE:fake_anybodycon>")
+  endif()
+endforeach()

@@ -1,0 +1,36 @@
+// AnyBody interpolation files from any input (a Leap recording, a take or a
+// BVH with the 27-node hand): shared by `convert --to anybody` and
+// `anybody run --from`.
+#pragma once
+
+#include "rosemotion/anyscript.hpp"
+#include "rosemotion/hand_skeleton.hpp"
+
+#include <string>
+#include <vector>
+
+namespace rosemotion::app {
+
+struct InterpolationRequest {
+    std::string in;
+    ReferenceMode reference = ReferenceMode::AnyBodyHorizontal;
+    bool reference_given = false;   ///< on the command line (a BVH keeps its stored angles; we say so)
+    HandType hand = HandType::Right;
+    double fps = 0;                 ///< frame-rate limit, 0 = none
+    int first = 0, last = 0;        ///< 1-based inclusive range, 0 = open
+    std::string range_text;         ///< as typed, for the header notes
+};
+
+struct InterpolationSet {
+    std::vector<NamedText> files;
+    int frames = 0;
+    std::string reference;          ///< what the angles are relative to, for messages
+    std::string summary;            ///< e.g. "412 of 431 frames accepted (right hand, ...)"
+};
+
+/// Loads the input, solves it (or takes a BVH's stored angles) and formats
+/// the nine files. Throws InputError for bad input. Prints notes (warnings of
+/// the reader) to stderr.
+InterpolationSet make_interpolation_files(const InterpolationRequest& request);
+
+}  // namespace rosemotion::app
