@@ -8,7 +8,7 @@ debs=(
   build-essential cmake pkg-config git ca-certificates
   nlohmann-json3-dev libcli11-dev libfast-float-dev doctest-dev libeigen3-dev
   assimp-utils libassimp-dev zlib1g-dev  # libassimp-dev's CMake config names libz.so
-  libhdf5-dev  # AnyBody study outputs (.anydata.h5)
+  libhdf5-dev hdf5-tools  # AnyBody study outputs (.anydata.h5); h5dump/h5ls check our reader in the tests
 )
 need_node=1
 if command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; then need_node=0; fi

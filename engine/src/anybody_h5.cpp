@@ -189,6 +189,7 @@ Series read_anydata_h5_series(const H5Results& index, const std::string& want) {
         }
     }
     std::string resolved;
+    const H5Entry* folder = nullptr;   // the path names a group
     for (const auto& c : candidates) {
         if (hit) break;
         // Follow AnyRefObject references: replace the longest prefix that is a reference by its target.
@@ -202,6 +203,10 @@ Series read_anydata_h5_series(const H5Results& index, const std::string& want) {
             if (e && !e->ref_target.empty()) {
                 p = e->ref_target;
                 continue;
+            }
+            if (e) {
+                folder = e;
+                break;
             }
             bool moved = false;
             for (std::size_t cut = p.rfind('.'); cut != std::string::npos && cut > 0; cut = p.rfind('.', cut - 1)) {
@@ -217,7 +222,11 @@ Series read_anydata_h5_series(const H5Results& index, const std::string& want) {
         }
         if (hit) resolved = p;
     }
-    if (!hit || !hit->dataset) {
+    if (hit && !hit->dataset) {
+        folder = hit;
+        hit = nullptr;
+    }
+    if (!hit) {
         std::vector<std::string> names;
         for (const auto& e : index.entries)
             if (e.dataset) names.push_back(e.path);
@@ -228,8 +237,10 @@ Series read_anydata_h5_series(const H5Results& index, const std::string& want) {
             if (n < 5 && nm.size() >= last.size() && nm.compare(nm.size() - last.size(), last.size(), last) == 0)
                 hint += std::string(n++ ? ", " : " (did you mean ") + nm;
         hint = n ? hint + "?)" : " (`anybody results FILE --list` lists what it holds)";
-        throw InputError(index.file, (hit ? "\"" + want + "\" is a folder, not a series" : "no series \"" + want + "\"") +
-                                         hint);
+        if (folder)
+            throw InputError(index.file, "\"" + want + "\" is a folder (" + folder->class_name + "), not a series; the "
+                                         "series in it are listed by `anybody results FILE --list`");
+        throw InputError(index.file, "no series \"" + want + "\"" + hint);
     }
     quiet_hdf5();
     Hid f(H5Fopen(index.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);

@@ -97,48 +97,51 @@ std::size_t value_end(std::string_view v) {
 }
 
 // Parses {a, b, {c, d}} into shape + data; false when not purely numeric.
+// shape[d] is the element count at depth d (kUnset until the first array of
+// that depth closes); a count that differs, or numbers at two depths, is ragged.
+constexpr std::size_t kUnset = static_cast<std::size_t>(-1);
 bool parse_array(std::string_view s, std::size_t& pos, std::vector<std::size_t>& shape, std::vector<double>& data,
-                 std::size_t depth, bool& ragged) {
+                 std::size_t depth, std::size_t& leaf_depth, bool& ragged) {
     auto skip = [&] {
         while (pos < s.size() && std::isspace(static_cast<unsigned char>(s[pos]))) ++pos;
     };
     skip();
     if (pos >= s.size() || s[pos] != '{') return false;
     ++pos;
+    if (shape.size() <= depth) shape.resize(depth + 1, kUnset);
     std::size_t count = 0;
     skip();
     if (pos < s.size() && s[pos] == '}') {
         ++pos;
-        if (shape.size() <= depth) shape.push_back(0);
-        else if (shape[depth] != 0) ragged = true;
-        return true;
+    } else {
+        for (;;) {
+            skip();
+            if (pos < s.size() && s[pos] == '{') {
+                if (!parse_array(s, pos, shape, data, depth + 1, leaf_depth, ragged)) return false;
+            } else {
+                if (leaf_depth == kUnset) leaf_depth = depth;
+                if (leaf_depth != depth) ragged = true;
+                std::size_t b = pos;
+                while (pos < s.size() && s[pos] != ',' && s[pos] != '}') ++pos;
+                double x;
+                if (!parse_number(s.substr(b, pos - b), x)) return false;
+                data.push_back(x);
+            }
+            ++count;
+            skip();
+            if (pos < s.size() && s[pos] == ',') {
+                ++pos;
+                continue;
+            }
+            if (pos < s.size() && s[pos] == '}') {
+                ++pos;
+                break;
+            }
+            return false;
+        }
     }
-    for (;;) {
-        skip();
-        if (pos < s.size() && s[pos] == '{') {
-            if (!parse_array(s, pos, shape, data, depth + 1, ragged)) return false;
-        } else {
-            if (shape.size() > depth + 1) ragged = true;   // a number where rows were
-            std::size_t b = pos;
-            while (pos < s.size() && s[pos] != ',' && s[pos] != '}') ++pos;
-            double x;
-            if (!parse_number(s.substr(b, pos - b), x)) return false;
-            data.push_back(x);
-        }
-        ++count;
-        skip();
-        if (pos < s.size() && s[pos] == ',') {
-            ++pos;
-            continue;
-        }
-        if (pos < s.size() && s[pos] == '}') {
-            ++pos;
-            break;
-        }
-        return false;
-    }
-    if (shape.size() <= depth)
-        shape.push_back(count);
+    if (shape[depth] == kUnset)
+        shape[depth] = count;
     else if (shape[depth] != count)
         ragged = true;
     return true;
@@ -161,9 +164,16 @@ DumpValue parse_dump_value(std::string_view v, const std::string& file, std::int
     if (!v.empty() && v.front() == '{') {
         std::size_t pos = 0;
         bool ragged = false;
+        std::size_t leaf_depth = kUnset;
         std::vector<std::size_t> shape;
         std::vector<double> data;
-        if (parse_array(v, pos, shape, data, 0, ragged) && trim(v.substr(pos)).empty()) {
+        if (parse_array(v, pos, shape, data, 0, leaf_depth, ragged) && trim(v.substr(pos)).empty()) {
+            // {} and {{}, {}}: the deeper levels of an empty array have no count.
+            for (auto& d : shape)
+                if (d == kUnset) d = 0;
+            std::size_t n = 1;
+            for (auto d : shape) n *= d;
+            if (n != data.size()) ragged = true;
             if (ragged) throw InputError(file, "array rows of different lengths in a dumped value", line, 1);
             d.kind = DumpValue::Kind::Array;
             d.shape = std::move(shape);
