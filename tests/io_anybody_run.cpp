@@ -302,6 +302,32 @@ TEST_CASE("cli: anybody run drives the stand-in AnyBodyCon end to end") {
                              "classoperation Main.HumanModel.Mannequin.Posture.Right \"Dump\"\nexit\n");
 }
 
+TEST_CASE("cli: anybody run --ops ...,replay writes the replay macro and opens the AnyBody GUI beside AnyBodyCon") {
+    Env env;
+    std::string main = make_model("anybody-run-replay");
+    fs::path model = fs::path(main).parent_path();
+    fs::path bin = model.parent_path() / "AnyBody 8";
+    fs::create_directories(bin);
+    fs::copy_file(kFake, bin / "AnyBodyCon");
+    std::string gui_record = (model.parent_path() / "gui.txt").string();
+    // The "GUI": records its arguments and working folder.
+    write_file_atomic((bin / "AnyBody").string(),
+                      "#!/bin/sh\nout='" + gui_record + "'\n{ pwd; for a in \"$@\"; do echo \"$a\"; done; } > \"$out.part\" && "
+                      "mv \"$out.part\" \"$out\"\n");
+    fs::permissions(bin / "AnyBody", fs::perms::owner_all);
+    env.set("FAKE_ANYBODYCON_H5", kH5);
+    auto r = run({testutil::exe(), "anybody", "run", "--main", main, "--from", kPinch, "--ops",
+                  "replay,save-h5,load,inverse-dynamics", "--anybodycon", (bin / "AnyBodyCon").string()});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    fs::path replay = model / "HAND Main.rosemotion-replay.anymcr";
+    CHECK(read_file(replay.string()) == "load \"HAND Main.any\"\n"
+                                        "classoperation Main.Study.Output \"Load data\" --file=\"Output/HAND Main.anydata.h5\"\n"
+                                        "operation Main.Study.ReplayKinematics\nrun\n");
+    for (int i = 0; i < 250 && !fs::exists(gui_record); ++i) ::usleep(20000);   // it runs detached
+    REQUIRE(fs::exists(gui_record));
+    CHECK(read_file(gui_record) == model.string() + "\n-m\nHAND Main.rosemotion-replay.anymcr\n");
+}
+
 TEST_CASE("cli: anybody run --dry-run, no AnyBodyCon, failures and time-out") {
     Env env;
     std::string main = make_model("anybody-run-fail");
