@@ -169,10 +169,10 @@ DumpValue parse_dump_value(std::string_view v, const std::string& file, std::int
         std::vector<double> data;
         if (parse_array(v, pos, shape, data, 0, leaf_depth, ragged) && trim(v.substr(pos)).empty()) {
             // {} and {{}, {}}: the deeper levels of an empty array have no count.
-            for (auto& d : shape)
-                if (d == kUnset) d = 0;
+            for (auto& dim : shape)
+                if (dim == kUnset) dim = 0;
             std::size_t n = 1;
-            for (auto d : shape) n *= d;
+            for (auto dim : shape) n *= dim;
             if (n != data.size()) ragged = true;
             if (ragged) throw InputError(file, "array rows of different lengths in a dumped value", line, 1);
             d.kind = DumpValue::Kind::Array;
