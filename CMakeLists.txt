@@ -18,6 +18,10 @@ find_package(FastFloat REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)   # AnyBody's .anydata.h5 study outputs (libhdf5-dev)
+# tinygltf: Debian ships it as a shared library (libtinygltf.so, built with
+# TINYGLTF_IMPLEMENTATION, system nlohmann-json and stb), so no translation
+# unit of ours defines TINYGLTF_IMPLEMENTATION.
+find_package(TinyGLTF REQUIRED)
 
 # Warnings for our own targets only.
 add_library(rosemotion_warnings INTERFACE)
@@ -30,7 +34,7 @@ add_library(rosemotion_engine STATIC ${ROSEMOTION_ENGINE_SOURCES})
 target_include_directories(rosemotion_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/include)
 target_link_libraries(rosemotion_engine
   PUBLIC Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float PkgConfig::HDF5 rosemotion_warnings)
+  PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float PkgConfig::HDF5 TinyGLTF::TinyGLTF rosemotion_warnings)
 # The solver's angle kernel is written to vectorise (target_clones picks
 # AVX-512, AVX2 or baseline at run time); errno-free maths lets it.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/src/solver.cpp PROPERTIES

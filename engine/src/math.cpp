@@ -25,4 +25,28 @@ Mat3 quat_to_basis(double x, double y, double z, double w) {
     return Mat3::from_columns(bx, by, bz);
 }
 
+std::array<double, 4> rotation_to_quat(const Mat3& r) {
+    // Shepperd: pivot on the largest of w, x, y, z to avoid cancellation.
+    const double tr = r[0][0] + r[1][1] + r[2][2];
+    std::array<double, 4> q;
+    if (tr >= r[0][0] && tr >= r[1][1] && tr >= r[2][2]) {
+        double s = std::sqrt(1 + tr) * 2;
+        q = {(r[2][1] - r[1][2]) / s, (r[0][2] - r[2][0]) / s, (r[1][0] - r[0][1]) / s, s / 4};
+    } else if (r[0][0] >= r[1][1] && r[0][0] >= r[2][2]) {
+        double s = std::sqrt(1 + r[0][0] - r[1][1] - r[2][2]) * 2;
+        q = {s / 4, (r[0][1] + r[1][0]) / s, (r[0][2] + r[2][0]) / s, (r[2][1] - r[1][2]) / s};
+    } else if (r[1][1] >= r[2][2]) {
+        double s = std::sqrt(1 + r[1][1] - r[0][0] - r[2][2]) * 2;
+        q = {(r[0][1] + r[1][0]) / s, s / 4, (r[1][2] + r[2][1]) / s, (r[0][2] - r[2][0]) / s};
+    } else {
+        double s = std::sqrt(1 + r[2][2] - r[0][0] - r[1][1]) * 2;
+        q = {(r[0][2] + r[2][0]) / s, (r[1][2] + r[2][1]) / s, s / 4, (r[1][0] - r[0][1]) / s};
+    }
+    if (q[3] < 0)
+        for (double& c : q) c = -c;
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& c : q) c /= n;
+    return q;
+}
+
 }  // namespace rosemotion

@@ -90,6 +90,11 @@ Mat3 rot_axis_deg(int axis, double deg);
 /// Quaternion (Hamilton, w last as in LeapC) to a basis (columns = axes).
 Mat3 quat_to_basis(double x, double y, double z, double w);
 
+/// Unit quaternion {x, y, z, w} (w last) of a rotation matrix, the inverse
+/// of quat_to_basis (Shepperd's method, normalised, w >= 0). `r` must be a
+/// proper rotation (det +1).
+std::array<double, 4> rotation_to_quat(const Mat3& r);
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kDegToRad = kPi / 180.0;
