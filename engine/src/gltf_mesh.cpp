@@ -5,7 +5,9 @@
 #include "rosemotion/hand_skeleton.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <string>
 
 namespace rosemotion {
 
@@ -43,6 +45,11 @@ Radii hand_radii(int child) {
     case 3: return {0.0087 * s, 0.0079 * s};
     default: return {0.0079 * s, 0.0069 * s};
     }
+}
+
+std::string lower_name(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
 }
 
 double smoothstep01(double t) {
@@ -134,6 +141,13 @@ TubeMesh make_tube_mesh(const Skeleton& sk, const std::vector<Vec3>& bind) {
     const double size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
     if (!(size > 0)) return mesh;
 
+    // Bone length hanging below each joint (its subtree), for the radii.
+    std::vector<double> below(n, 0.0);
+    for (std::size_t c = n; c-- > 1;) {
+        const int p = sk.joints[c].parent;
+        if (p >= 0) below[static_cast<std::size_t>(p)] += below[c] + norm(bind[c] - bind[static_cast<std::size_t>(p)]);
+    }
+
     const std::vector<int> hand = hand_ids(sk);
     double hand_scale = 1;
     Vec3 palm_width_axis;
@@ -169,8 +183,13 @@ TubeMesh make_tube_mesh(const Skeleton& sk, const std::vector<Vec3>& bind) {
             r.a *= hand_scale;
             r.b *= hand_scale;
         } else {
-            r.a = std::clamp(0.2 * len, 0.004 * size, 0.06 * size);
-            r.b = 0.8 * r.a;
+            // Thicker where more of the skeleton hangs below (torso, thighs),
+            // thin toward the tips; a head is a ball.
+            const double w = (len + below[c]) / size;
+            double ra = 0.055 * size * std::min(std::sqrt(w), w / 0.35);
+            if (lower_name(sk.joints[p].name).find("head") != std::string::npos) ra = std::max(ra, 0.05 * size);
+            r.a = std::clamp(ra, 0.003 * size, 0.9 * len);
+            r.b = 0.85 * r.a;
         }
         t.radius_a = r.a;
         t.radius_b = r.b;
@@ -182,12 +201,15 @@ TubeMesh make_tube_mesh(const Skeleton& sk, const std::vector<Vec3>& bind) {
     }
 
     // A tube that ends where no other starts (a fingertip) ends its cap there,
-    // not a radius beyond.
-    for (Tube& t : mesh.tubes)
-        if (tube_of_joint[static_cast<std::size_t>(t.child)] < 0) {
+    // not a radius beyond; the forearm's cap stops short of covering the palm.
+    for (Tube& t : mesh.tubes) {
+        const bool tip = tube_of_joint[static_cast<std::size_t>(t.child)] < 0;
+        const bool forearm = !hand.empty() && hand[static_cast<std::size_t>(t.child)] == 2;
+        if (tip || forearm) {
             const double len = norm(t.b - t.a);
-            t.b = t.b - (t.b - t.a) / len * std::min(t.radius_b, 0.5 * len);
+            t.b = t.b - (t.b - t.a) / len * std::min((tip ? 1.0 : 0.7) * t.radius_b, 0.5 * len);
         }
+    }
 
     for (Tube& t : mesh.tubes) {
         append_tube(mesh, t);

@@ -152,8 +152,11 @@ struct TubeMesh {
 /// Radii: on the 27-node hand, per finger and bone from typical adult hands
 /// scaled by this hand's middle finger, with flattened (palm-wide) sections
 /// for forearm, carpus and metacarpals and no tube from Leap_Root (the sensor
-/// origin, not a bone); elsewhere 20% of the bone's length, clamped to
-/// 0.4%..6% of the skeleton's size, tapering to 80% at the child.
+/// origin, not a bone). Elsewhere (a body) the radius grows with the bone
+/// length w hanging from the bone (itself and all below it, as a fraction of
+/// the skeleton's size S): 0.055 S min(sqrt(w), w / 0.35), at least 0.05 S
+/// from a joint named like a head, clamped to 0.3% of S .. 0.9 x the bone's
+/// length, tapering to 85% at the child.
 TubeMesh make_tube_mesh(const Skeleton& skeleton, const std::vector<Vec3>& bind);
 
 }  // namespace rosemotion
