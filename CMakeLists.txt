@@ -39,6 +39,13 @@ target_link_libraries(rosemotion_engine
 # AVX-512, AVX2 or baseline at run time); errno-free maths lets it.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/src/solver.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# GCC 12.2 (Debian 12.2.0-14) at -O2/-O3: the SLP vectoriser drops the
+# float32 rounding of (double)(float)x when it pairs two such conversions
+# (x and y of a vector written to a std::vector<double>), so the glTF writer
+# stored unrounded node translations and normals; -O1 or
+# -fno-tree-slp-vectorize rounds. The glTF tests check the float32 values.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/src/gltf_export.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-tree-slp-vectorize")
 target_compile_definitions(rosemotion_engine PRIVATE
   ROSEMOTION_SOURCE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets"
   ROSEMOTION_VERSION="${PROJECT_VERSION}")

@@ -100,7 +100,7 @@ TEST_CASE("cli: bad usage and bad input exit 2 with a message and write nothing"
     std::string broken = dir + "/broken.bvh";
     rosemotion::write_file_atomic(broken, "HIERARCHY\nROOT a\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation\n");
     std::vector<Case> cases = {
-        {{"convert", kPinchLz, dir + "/out.txt"}, ".bvh or .csv"},
+        {{"convert", kPinchLz, dir + "/out.txt"}, ".glb or .gltf"},
         {{"convert", kPinchLz, dir + "/out.bvh", "--range", "9:3"}, "--range"},
         {{"convert", kPinchLz, dir + "/out.bvh", "--range", "200:300"}, "range"},
         {{"convert", kPinchLz, dir + "/out.bvh", "--reference", "sideways"}, "reference"},

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -262,16 +263,23 @@ tinygltf::Model build_model(const Motion& m, const GltfOptions& o, GltfExportInf
             bind[j] = {pp.rotation * l.r, pp.position + pp.rotation * l.t};
         }
     }
+    // Names of the other objects are unique among all (three.js renames
+    // clashing node and mesh names, which would break animation bindings).
+    std::set<std::string> used(info.node_names.begin(), info.node_names.end());
+    auto unique_name = [&used](const std::string& base) {
+        std::string name = base;
+        for (int k = 2; used.count(name); ++k) name = base + "_" + std::to_string(k);
+        used.insert(name);
+        return name;
+    };
+
     // Several roots (a BVH may have them): one parent node makes the common
     // root a skin needs.
     int skeleton_root = roots[0];
     std::vector<int> scene_nodes = roots;
     if (roots.size() > 1) {
-        std::string name = "Root";
-        for (int k = 2; std::find(info.node_names.begin(), info.node_names.end(), name) != info.node_names.end(); ++k)
-            name = "Root_" + std::to_string(k);
         tinygltf::Node wrapper;
-        wrapper.name = name;
+        wrapper.name = unique_name("Root");
         wrapper.children = roots;
         model.nodes.push_back(std::move(wrapper));
         skeleton_root = static_cast<int>(model.nodes.size()) - 1;
@@ -383,7 +391,7 @@ tinygltf::Model build_model(const Motion& m, const GltfOptions& o, GltfExportInf
             model.materials.push_back(std::move(mat));
             prim.material = 0;
             tinygltf::Mesh gm;
-            gm.name = "tubes";
+            gm.name = unique_name("tubes");
             gm.primitives.push_back(std::move(prim));
             model.meshes.push_back(std::move(gm));
 
@@ -395,11 +403,8 @@ tinygltf::Model build_model(const Motion& m, const GltfOptions& o, GltfExportInf
             model.skins.push_back(std::move(skin));
 
             // The skinned mesh node: scene root, no transform (its own is ignored).
-            std::string name = "mesh";
-            for (int k = 2; std::find(info.node_names.begin(), info.node_names.end(), name) != info.node_names.end(); ++k)
-                name = "mesh_" + std::to_string(k);
             tinygltf::Node mn;
-            mn.name = name;
+            mn.name = unique_name("mesh");
             mn.mesh = 0;
             mn.skin = 0;
             model.nodes.push_back(std::move(mn));
