@@ -1,9 +1,12 @@
 // `rosemotion bench`: solver frames/s (fast and plain, with their largest
 // difference), BVH read/write MB/s on a generated 40 MB file, and the same
-// file through `assimp info` in the same run.
+// file through `assimp info` in the same run; glTF export times and file
+// sizes, and the BVH -> GLB conversion against `assimp export`.
 #include "commands.hpp"
 
+#include "rosemotion/bvh.hpp"
 #include "rosemotion/bvh_bench.hpp"
+#include "rosemotion/gltf.hpp"
 #include "rosemotion/hand_skeleton.hpp"
 #include "rosemotion/leap_recording.hpp"
 
@@ -30,6 +33,7 @@ struct BenchArgs {
     int bvh_frames = 72000;
     double min_seconds = 1.0;
     bool skip_assimp = false;
+    bool skip_bvh = false;
 };
 
 double now_s() {
@@ -55,6 +59,88 @@ double time_program(const std::vector<std::string>& argv) {
     waitpid(pid, &status, 0);
     double t = now_s() - t0;
     return (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? t : -1;
+}
+
+// Mean seconds per call of fn over at least `min_seconds` (after one warm-up).
+template <class Fn>
+double seconds_per_call(Fn&& fn, double min_seconds) {
+    fn();
+    int n = 0;
+    const double t0 = now_s();
+    double el = 0;
+    do {
+        fn();
+        ++n;
+        el = now_s() - t0;
+    } while (el < min_seconds);
+    return el / n;
+}
+
+// ---- glTF -----------------------------------------------------------------------
+void bench_gltf(const BenchArgs& a, const Take& take, const std::string& dir) {
+    const SolveResult r = solve(take, SolveOptions{});
+    const Motion m = to_motion(r, BvhChannels::Rotation);
+    GltfOptions opt;
+    opt.frame = leap_gltf_frame();
+    opt.times_s = r.times_s;
+    std::printf("\nglTF: %s solved, %d frames, %zu joints\n", a.recording.c_str(), m.frames, m.skeleton.joints.size());
+    GltfExportInfo info;
+    std::size_t glb_size = 0;
+    const double t_glb = seconds_per_call([&] { glb_size = format_gltf(m, opt, {}, &info).glb.size(); }, a.min_seconds / 4);
+    GltfOptions sk = opt;
+    sk.skeleton_only = true;
+    std::size_t sk_size = 0;
+    const double t_sk = seconds_per_call([&] { sk_size = format_gltf(m, sk).glb.size(); }, a.min_seconds / 4);
+    const GltfFiles split = format_gltf(m, opt, "pinch.bin");
+    const std::string out = dir + "/pinch.glb";
+    const double t_write = seconds_per_call([&] { write_gltf(out, m, opt); }, a.min_seconds / 4);
+    const double t_solve = seconds_per_call([&] { solve(take, SolveOptions{}); }, a.min_seconds / 4);
+    std::printf("  skinned GLB      %8.2f ms to build + serialise, %8.2f ms written (fsync'd); %zu bytes (%d vertices, "
+                "%d triangles)\n", t_glb * 1e3, t_write * 1e3, glb_size, info.vertices, info.triangles);
+    std::printf("  skeleton-only    %8.2f ms, %zu bytes\n", t_sk * 1e3, sk_size);
+    std::printf("  .gltf + .bin     %zu + %zu bytes\n", split.json.size(), split.bin.size());
+    std::printf("  take -> GLB      %8.2f ms (solve %.2f ms + written GLB)\n", (t_solve + t_write) * 1e3, t_solve * 1e3);
+    // A long take: the recording repeated to 20x its frames.
+    Motion big = m;
+    std::vector<double> times = opt.times_s;
+    const double span = m.frames > 1 ? opt.times_s.back() + (opt.times_s.back() - opt.times_s.front()) / (m.frames - 1) : 1;
+    for (int rep = 1; rep < 20; ++rep) {
+        big.values.insert(big.values.end(), m.values.begin(), m.values.end());
+        for (double t : opt.times_s) times.push_back(t + rep * span);
+    }
+    big.frames = m.frames * 20;
+    GltfOptions bo = opt;
+    bo.times_s = times;
+    std::size_t big_size = 0;
+    const double t_big = seconds_per_call([&] { big_size = format_gltf(big, bo).glb.size(); }, a.min_seconds / 4);
+    std::printf("  long take        %d frames: %8.2f ms, %.0f frames/s, %zu bytes\n", big.frames, t_big * 1e3,
+                big.frames / t_big, big_size);
+    // BVH -> GLB, ours against assimp's exporter (whole commands' work).
+    const BvhReadResult walk = read_bvh(a.walk);
+    GltfOptions wo;
+    const UnitGuess g = guess_bvh_frame(walk.motion);
+    wo.frame.metres_per_unit = g.metres_per_unit;
+    wo.frame.axes = up_axis_rotation(g.up);
+    const std::string ours = dir + "/walk.glb", theirs = dir + "/walk-assimp.glb";
+    const double t_ours = seconds_per_call([&] { write_gltf(ours, read_bvh(a.walk).motion, wo); }, a.min_seconds / 4);
+    std::printf("  %s (%d frames) -> GLB: ours %.2f ms (read + skinned export), %ju bytes\n", a.walk.c_str(),
+                walk.motion.frames, t_ours * 1e3, static_cast<std::uintmax_t>(std::filesystem::file_size(ours)));
+    if (!a.skip_assimp) {
+        double best = -1;
+        for (int i = 0; i < 3; ++i) {
+            double t = time_program({"assimp", "export", a.walk, theirs, "-fglb2"});
+            if (t < 0) {
+                best = -1;
+                break;
+            }
+            best = best < 0 ? t : std::min(best, t);
+        }
+        if (best < 0)
+            std::printf("  assimp export: could not run (is assimp-utils installed?)\n");
+        else
+            std::printf("  assimp export -fglb2 %.2f ms (whole command), %ju bytes\n", best * 1e3,
+                        static_cast<std::uintmax_t>(std::filesystem::file_size(theirs)));
+    }
 }
 
 int run_bench(const BenchArgs& a) {
@@ -94,11 +180,16 @@ int run_bench(const BenchArgs& a) {
                     to_string(mode), fps_fast, fps_plain, fps_fast / fps_plain, worst,
                     fps_fast >= 1e6 && worst <= 1e-6 ? "met" : "NOT met");
     }
-    // ---- BVH ------------------------------------------------------------------
     std::string dir = a.workdir.empty() ? std::filesystem::temp_directory_path().string() + "/rosemotion-bench-" +
                                               std::to_string(getpid())
                                         : a.workdir;
     std::filesystem::create_directories(dir);
+    bench_gltf(a, take, dir);
+    if (a.skip_bvh) {
+        if (a.workdir.empty()) std::filesystem::remove_all(dir);
+        return 0;
+    }
+    // ---- BVH ------------------------------------------------------------------
     std::string big = dir + "/walk-" + std::to_string(a.bvh_frames) + ".bvh";
     BvhBenchResult b = bench_bvh(a.walk, a.bvh_frames, big);
     std::printf("\nBVH: %s repeated to %d frames = %.1f MB (%s)\n", a.walk.c_str(), b.frames, b.mb, big.c_str());
@@ -131,7 +222,7 @@ int run_bench(const BenchArgs& a) {
 }  // namespace
 
 void add_bench_command(CLI::App& app, CommandRunner& run) {
-    auto* cmd = app.add_subcommand("bench", "Measure the solver and the BVH reader and writer (prints figures)");
+    auto* cmd = app.add_subcommand("bench", "Measure the solver, the BVH reader and writer and the glTF export (prints figures)");
     auto a = std::make_shared<BenchArgs>();
     cmd->add_option("--recording", a->recording, "Leap recording for the solver")->capture_default_str();
     cmd->add_option("--walk", a->walk, "BVH whose frames are repeated for the 40 MB file")->capture_default_str();
@@ -139,6 +230,7 @@ void add_bench_command(CLI::App& app, CommandRunner& run) {
     cmd->add_option("--seconds", a->min_seconds, "minimum measuring time per solver figure")->capture_default_str();
     cmd->add_option("--workdir", a->workdir, "keep the generated BVH in this folder");
     cmd->add_flag("--no-assimp", a->skip_assimp, "do not time assimp");
+    cmd->add_flag("--no-bvh", a->skip_bvh, "skip the 40 MB BVH read/write figures");
     cmd->callback([&run, a] { run = [a] { return run_bench(*a); }; });
 }
 

@@ -9,7 +9,7 @@
 
 int main(int argc, char** argv) {
     CLI::App app{"rosemotion " ROSEMOTION_VERSION
-                 " - capture hand motion, compute joint angles, convert to BVH, CSV and AnyBody"};
+                 " - capture hand motion, compute joint angles, convert to BVH, CSV, glTF and AnyBody"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "rosemotion " ROSEMOTION_VERSION);
     rosemotion::app::CommandRunner run;
