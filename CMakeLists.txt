@@ -22,6 +22,8 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)   # AnyBody's .anydata.h5 
 # TINYGLTF_IMPLEMENTATION, system nlohmann-json and stb), so no translation
 # unit of ours defines TINYGLTF_IMPLEMENTATION.
 find_package(TinyGLTF REQUIRED)
+find_package(PNG REQUIRED)                                # libpng-dev
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)       # libstb-dev (stb_truetype)
 
 # Warnings for our own targets only.
 add_library(rosemotion_warnings INTERFACE)
@@ -50,10 +52,44 @@ target_compile_definitions(rosemotion_engine PRIVATE
   ROSEMOTION_SOURCE_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets"
   ROSEMOTION_VERSION="${PROJECT_VERSION}")
 
+# ---- renderer: OpenGL 3.3 core, handed a current context (docs/style.md) ------
+# Never creates a context itself; OSMesa (here, loaded at run time) and GLFW
+# (the editor) are context providers. Headers: render/include; the GL
+# function typedefs come from Debian's GL/glcorearb.h (libgl-dev), the
+# OSMesa header from libosmesa6-dev, the label font from fonts-dejavu-core.
+find_path(ROSEMOTION_GLCOREARB_DIR GL/glcorearb.h REQUIRED)
+find_path(ROSEMOTION_OSMESA_DIR GL/osmesa.h REQUIRED)
+find_file(ROSEMOTION_FONT_FILE DejaVuSans.ttf PATHS /usr/share/fonts/truetype/dejavu REQUIRED NO_DEFAULT_PATH)
+message(STATUS "rosemotion: renderer font ${ROSEMOTION_FONT_FILE}")
+
+file(GLOB ROSEMOTION_SHADERS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/shaders CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.vert ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.frag)
+list(TRANSFORM ROSEMOTION_SHADERS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shaders/ OUTPUT_VARIABLE ROSEMOTION_SHADER_PATHS)
+string(REPLACE ";" "|" ROSEMOTION_SHADER_ARG "${ROSEMOTION_SHADERS}")
+set(ROSEMOTION_SHADER_CPP ${CMAKE_BINARY_DIR}/generated/shaders_embedded.cpp)
+add_custom_command(OUTPUT ${ROSEMOTION_SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ROSEMOTION_SHADER_CPP} -DSHADER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders
+          -DSHADERS=${ROSEMOTION_SHADER_ARG} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${ROSEMOTION_SHADER_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders/ into the renderer" VERBATIM)
+
+file(GLOB ROSEMOTION_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/src/*.cpp)
+add_library(rosemotion_render STATIC ${ROSEMOTION_RENDER_SOURCES} ${ROSEMOTION_SHADER_CPP})
+target_include_directories(rosemotion_render
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render/include ${ROSEMOTION_GLCOREARB_DIR}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/render/src ${ROSEMOTION_OSMESA_DIR})
+target_link_libraries(rosemotion_render
+  PUBLIC rosemotion_engine
+  PRIVATE PNG::PNG PkgConfig::STB ${CMAKE_DL_LIBS} Threads::Threads rosemotion_warnings)
+# The font is embedded with .incbin; rebuild that object when it changes.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/src/font_data.cpp PROPERTIES
+  OBJECT_DEPENDS ${ROSEMOTION_FONT_FILE}
+  COMPILE_DEFINITIONS "ROSEMOTION_FONT_FILE=\"${ROSEMOTION_FONT_FILE}\"")
+
 # ---- the command-line tool --------------------------------------------------------
 file(GLOB ROSEMOTION_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(rosemotion ${ROSEMOTION_APP_SOURCES})
-target_link_libraries(rosemotion PRIVATE rosemotion_engine CLI11::CLI11 rosemotion_warnings)
+target_link_libraries(rosemotion PRIVATE rosemotion_engine rosemotion_render CLI11::CLI11 rosemotion_warnings)
 target_compile_definitions(rosemotion PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}"
   ROSEMOTION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_target_properties(rosemotion PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
