@@ -1,9 +1,9 @@
 find_package(doctest REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-# One doctest executable per tier; ctest labels them (core, io, interop).
+# One doctest executable per tier; ctest labels them (core, io, interop, render).
 set(ROSEMOTION_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
-foreach(tier core io interop)
+foreach(tier core io interop render)
   file(GLOB tier_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}_*.cpp)
   if(NOT tier_sources)
     continue()
@@ -44,3 +44,13 @@ foreach(tier core io interop)
     target_compile_definitions(test_${tier} PRIVATE ROSEMOTION_FAKE_ANYBODYCON="$<TARGET_FILE:fake_anybodycon>")
   endif()
 endforeach()
+
+# The render tier draws with the renderer on OSMesa (Debian libosmesa6,
+# loaded at run time) and compares pictures with the baselines in
+# tests/baselines (see README.md: accepting a new baseline).
+if(TARGET test_render)
+  target_link_libraries(test_render PRIVATE rosemotion_render)
+  target_compile_definitions(test_render PRIVATE
+    ROSEMOTION_BASELINES="${CMAKE_CURRENT_SOURCE_DIR}/baselines"
+    ROSEMOTION_IMAGE_OUT="${CMAKE_BINARY_DIR}/test-images")
+endif()

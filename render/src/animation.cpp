@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <stdexcept>
 
 namespace rosemotion::render {
 
@@ -41,7 +42,8 @@ std::string short_label(const std::string& name) {
 
 // ---- hand figure ------------------------------------------------------------------
 
-Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, bool has_elbow) {
+Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, bool has_arm) {
+    const bool has_elbow = has_arm;
     const auto& parents = hand_node_parents();
     const auto& names = hand_node_names(side);
     std::vector<double> lengths;
@@ -58,7 +60,9 @@ Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, boo
         j.name = names[n];
         j.label = short_label(names[n]);
         j.radius = hand_node_is_end(n) ? 0.8 * rj : (n == 2 ? 1.1 * rj : rj);
-        j.visible = n >= 2 || (n == 1 && has_elbow);
+        // Without arm data the wrist is only the mean of the finger bases
+        // (pipeline.md 3), not a joint worth a sphere.
+        j.visible = n >= 3 || (n <= 2 && n >= 1 && has_elbow);
         j.frame = n >= 2;
         if (n == 1) j.radius = 1.4 * rj;
         f.joints.push_back(j);
@@ -70,7 +74,9 @@ Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, boo
     if (has_elbow) bone(1, 2, 1.5 * rb, 1.25 * rb, PartColor::Palm);
     for (int n = 3; n < kHandNodes; ++n) {
         int p = parents[n];
-        if (p == 2) bone(2, n, 0.8 * rb, 0.8 * rb, PartColor::Palm);   // wrist to finger bases
+        if (p == 2) {
+            if (has_elbow) bone(2, n, 0.8 * rb, 0.8 * rb, PartColor::Palm);  // wrist to finger bases
+        }
         else bone(p, n, rb, hand_node_is_end(n) ? 0.85 * rb : rb, hand_node_part(n));
     }
     // Palm outline: the finger bases and the knuckles (MCP joints), and the
@@ -133,11 +139,17 @@ Animation Animation::from_take(Take take) {
     return a;
 }
 
+void Animation::check_frame(int frame) const {
+    if (frame < 0 || frame >= frames())
+        throw std::out_of_range("frame index " + std::to_string(frame) + " outside 0.." + std::to_string(frames() - 1));
+}
+
 int Animation::frames() const {
     return take_ ? static_cast<int>(take_->frames.size()) : (motion_ ? motion_->frames : 0);
 }
 
 double Animation::time_s(int frame) const {
+    check_frame(frame);
     if (take_) return (take_->frames[static_cast<std::size_t>(frame)].timestamp_us - take_->frames[0].timestamp_us) * 1e-6;
     return frame * motion_->frame_time_s;
 }
@@ -157,6 +169,7 @@ int Animation::nearest_frame(double t) const {
 }
 
 std::vector<Figure> Animation::figures(int frame) const {
+    check_frame(frame);
     std::vector<Figure> out;
     if (take_) {
         for (const Hand& h : take_->frames[static_cast<std::size_t>(frame)].hands)
@@ -170,6 +183,7 @@ std::vector<Figure> Animation::figures(int frame) const {
 }
 
 std::optional<Vec3> Animation::joint_position(int frame, const std::string& name) const {
+    check_frame(frame);
     std::string want = lower(name);
     if (take_) {
         for (const Hand& h : take_->frames[static_cast<std::size_t>(frame)].hands) {
@@ -325,6 +339,7 @@ Figure Animation::motion_figure(const std::vector<JointPose>& pose) const {
 // ---- reference poses ------------------------------------------------------------------
 
 std::vector<Figure> Animation::reference_figures(int frame, std::optional<ReferenceMode> reference) const {
+    check_frame(frame);
     std::vector<Figure> out;
     if (motion_) {
         if (reference)

@@ -135,8 +135,8 @@ void Camera::zoom(double factor) { distance = std::max(distance * factor, 1e-3);
 
 void apply_preset(Camera& c, ViewPreset p) {
     switch (p) {
-        case ViewPreset::Front: c.azimuth_deg = 0; c.elevation_deg = 10; break;
-        case ViewPreset::Side: c.azimuth_deg = 90; c.elevation_deg = 10; break;
+        case ViewPreset::Front: c.azimuth_deg = 0; c.elevation_deg = 20; break;
+        case ViewPreset::Side: c.azimuth_deg = 90; c.elevation_deg = 15; break;
         case ViewPreset::Top: c.azimuth_deg = 0; c.elevation_deg = 90; break;
         case ViewPreset::Sensor: c.azimuth_deg = 180; c.elevation_deg = -90; break;
     }

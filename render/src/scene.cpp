@@ -23,7 +23,7 @@ Rgb part_color(PartColor p) {
 
 Rgb joint_color(PartColor p) {
     Rgb c = part_color(p);
-    const float k = 0.3f;
+    const float k = 0.2f;
     return {c.r + (1 - c.r) * k, c.g + (1 - c.g) * k, c.b + (1 - c.b) * k};
 }
 
@@ -32,7 +32,13 @@ std::vector<Vec3> Scene::framing_points() const {
     for (const auto* list : {&figures, &ghosts})
         for (const Figure& f : *list)
             for (const FigureJoint& j : f.joints)
-                if (j.visible && j.frame) pts.push_back(j.position);
+                if (j.visible && j.frame)
+                    for (int k = 0; k < 3; ++k)  // the sphere's bounding box, not only its centre
+                        for (double sign : {-1.0, 1.0}) {
+                            Vec3 p = j.position;
+                            p[k] += sign * j.radius;
+                            pts.push_back(p);
+                        }
     for (const Trail& t : trails) pts.insert(pts.end(), t.points.begin(), t.points.end());
     return pts;
 }

@@ -29,7 +29,8 @@ public:
     /// The frame whose time is nearest to t (the earlier one on a tie).
     int nearest_frame(double t) const;
 
-    /// The figures of a frame (0-based): one per tracked hand, or the skeleton.
+    /// Frame arguments are 0-based; out of range throws std::out_of_range.
+    /// The figures of a frame: one per tracked hand, or the skeleton.
     std::vector<Figure> figures(int frame) const;
     /// The pose every joint angle is measured from, placed at the frame's
     /// wrist (hands) or root: for a take, the first accepted frame's shape or
@@ -66,10 +67,13 @@ private:
     std::shared_ptr<std::map<int, std::shared_ptr<HandCache>>> hand_cache_;  // per HandType, lazily
 
     Figure motion_figure(const std::vector<JointPose>& pose) const;
+    void check_frame(int frame) const;  // std::out_of_range
 };
 
-/// The hand figure of 27 node positions (pipeline.md 1 order); `has_elbow`
-/// false hides the elbow and forearm. Radii scale with the hand's size.
-Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, bool has_elbow);
+/// The hand figure of 27 node positions (pipeline.md 1 order). `has_arm`
+/// false (a recording without arm data, or a ghost) hides the elbow, the
+/// forearm and the wrist, whose position is then only an estimate; the palm
+/// outline still joins the fingers. Radii scale with the hand's size.
+Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, bool has_arm);
 
 }  // namespace rosemotion::render

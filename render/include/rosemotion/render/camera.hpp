@@ -61,7 +61,7 @@ struct Camera {
     void zoom(double factor);
 };
 
-/// The preset's angles: front (0, 10), side (90, 10), top (0, 90), sensor
+/// The preset's angles: front (0, 20), side (90, 15), top (0, 90), sensor
 /// (180, -90: from below, where the Leap sensor looks up at the palm, with
 /// the fingers pointing up in the picture).
 void apply_preset(Camera& camera, ViewPreset preset);

@@ -40,7 +40,6 @@ using GlProcLoader = void* (*)(const char* name);
     X(PFNGLPOLYGONMODEPROC, PolygonMode)                                  \
     X(PFNGLPIXELSTOREIPROC, PixelStorei)                                  \
     X(PFNGLREADPIXELSPROC, ReadPixels)                                    \
-    X(PFNGLFINISHPROC, Finish)                                            \
     X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                          \
     X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                          \
     X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                    \
@@ -69,8 +68,6 @@ using GlProcLoader = void* (*)(const char* name);
     X(PFNGLUSEPROGRAMPROC, UseProgram)                                    \
     X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                    \
     X(PFNGLGETACTIVEUNIFORMPROC, GetActiveUniform)                        \
-    X(PFNGLGETACTIVEATTRIBPROC, GetActiveAttrib)                          \
-    X(PFNGLGETATTRIBLOCATIONPROC, GetAttribLocation)                      \
     X(PFNGLUNIFORM1IPROC, Uniform1i)                                      \
     X(PFNGLUNIFORM1FPROC, Uniform1f)                                      \
     X(PFNGLUNIFORM2FPROC, Uniform2f)                                      \
@@ -92,8 +89,7 @@ using GlProcLoader = void* (*)(const char* name);
     X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                        \
     X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                        \
     X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
-    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                  \
-    X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
+    X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)
 
 /// The function table. Members are named without the "gl" prefix:
 /// `gl.DrawArrays(...)` calls glDrawArrays of the context it was loaded for.

@@ -63,8 +63,8 @@ struct Scene {
     double grid_spacing = 10;     ///< minor line spacing; major lines every 5
     std::string unit = "mm";      ///< for the scale text ("" when unknown)
 
-    /// Points the camera frames: visible joints flagged `frame` of figures
-    /// and ghosts, and the trails.
+    /// Points the camera frames: the bounding boxes of the visible joints
+    /// flagged `frame` of figures and ghosts, and the trails.
     std::vector<Vec3> framing_points() const;
     /// Radius of the framed content around its centre (near/far planes).
     double radius() const;
