@@ -2,15 +2,21 @@
 // difference), BVH read/write MB/s on a generated 40 MB file, and the same
 // file through `assimp info` in the same run; glTF export times and file
 // sizes, and the BVH -> GLB conversion against `assimp export`.
+// `rosemotion bench render`: headless rendering figures (batch PNG/s, one
+// invocation's wall time).
 #include "commands.hpp"
+#include "render_job.hpp"
 
 #include "rosemotion/bvh.hpp"
 #include "rosemotion/bvh_bench.hpp"
 #include "rosemotion/gltf.hpp"
 #include "rosemotion/hand_skeleton.hpp"
 #include "rosemotion/leap_recording.hpp"
+#include "rosemotion/render/image.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -219,6 +225,87 @@ int run_bench(const BenchArgs& a) {
     return 0;
 }
 
+// ---- bench render ----------------------------------------------------------------------
+
+struct RenderBenchArgs {
+    std::string recording = std::string(ROSEMOTION_SOURCE_DIR) + "/assets/pinch-57fps.json.lz";
+    std::string size = "1280x720";
+    int runs = 5;
+    int png_level = 2;
+};
+
+std::string self_exe() {
+    char buf[4096];
+    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("rosemotion");
+}
+
+int run_bench_render(const RenderBenchArgs& a) {
+    int w = 0, h = 0;
+    if (std::sscanf(a.size.c_str(), "%dx%d", &w, &h) != 2 || w < 16 || h < 16) {
+        std::fprintf(stderr, "rosemotion bench render: --size %s: expected WxH\n", a.size.c_str());
+        return 2;
+    }
+    std::string dir = std::filesystem::temp_directory_path().string() + "/rosemotion-bench-render-" +
+                      std::to_string(getpid());
+    std::filesystem::create_directories(dir);
+    std::printf("rosemotion bench render: %s at %dx%d, %u hardware threads\n", a.recording.c_str(), w, h,
+                std::thread::hardware_concurrency());
+
+    // Batch: the `render --frames` loop (one context, PNGs encoded on a worker
+    // thread while the next frame renders), set-up excluded.
+    BatchTiming only = time_batch_render(a.recording, w, h, dir, false, a.png_level, 1 << 30);
+    std::printf("  GL: %s\n", only.gl.c_str());
+    std::printf("  render + read-back only      %4d frames in %6.3f s = %6.1f frames/s (%.1f ms a frame)\n", only.images,
+                only.seconds, only.images / only.seconds, 1e3 * only.seconds / only.images);
+    BatchTiming batch = time_batch_render(a.recording, w, h, dir, true, a.png_level, 1 << 30);
+    std::uintmax_t bytes = 0;
+    for (auto& e : std::filesystem::directory_iterator(dir)) bytes += e.file_size();
+    std::printf("  batch to PNG (zlib level %d)  %4d PNGs   in %6.3f s = %6.1f PNG/s   (%.0f kB each)   "
+                "[target >= 30 PNG/s: %s]\n",
+                a.png_level, batch.images, batch.seconds, batch.images / batch.seconds,
+                bytes / 1024.0 / std::max(batch.images, 1), batch.images / batch.seconds >= 30 ? "met" : "NOT met");
+    // One PNG encoding on this thread, for the split.
+    {
+        render::Image img = render::read_png(dir + "/frame_000001.png");
+        double t0 = now_s();
+        int n = 0;
+        do {
+            render::encode_png(img, a.png_level);
+            ++n;
+        } while (now_s() - t0 < 0.5);
+        std::printf("  PNG encoding alone           %.1f ms an image (one thread)\n", 1e3 * (now_s() - t0) / n);
+    }
+
+    // One `rosemotion render` invocation, start-up included, as a user runs it.
+    auto invocation = [&](bool cold) {
+        if (cold) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+        std::vector<double> t;
+        for (int i = 0; i < a.runs; ++i) {
+            double s = time_program({self_exe(), "render", a.recording, "--frame", "60", "--size", a.size, "--out",
+                                     dir + "/one.png", "--quiet"});
+            if (s >= 0) t.push_back(s);
+        }
+        if (cold) unsetenv("MESA_SHADER_CACHE_DISABLE");
+        std::sort(t.begin(), t.end());
+        return t;
+    };
+    invocation(false);  // fills Mesa's shader cache, as any earlier run would have
+    auto warm = invocation(false), cold = invocation(true);
+    if (warm.empty() || cold.empty()) {
+        std::printf("  one invocation: `rosemotion render` failed\n");
+    } else {
+        std::printf("  one `rosemotion render --frame 60 --size %s` (%d runs): median %.0f ms, best %.0f ms   "
+                    "[target <= 300 ms: %s]\n",
+                    a.size.c_str(), a.runs, 1e3 * warm[warm.size() / 2], 1e3 * warm.front(),
+                    warm[warm.size() / 2] <= 0.3 ? "met" : "NOT met");
+        std::printf("    same without Mesa's shader cache (MESA_SHADER_CACHE_DISABLE=true, shaders JIT-compiled "
+                    "every run): median %.0f ms\n", 1e3 * cold[cold.size() / 2]);
+    }
+    std::filesystem::remove_all(dir);
+    return 0;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, CommandRunner& run) {
@@ -231,7 +318,18 @@ void add_bench_command(CLI::App& app, CommandRunner& run) {
     cmd->add_option("--workdir", a->workdir, "keep the generated BVH in this folder");
     cmd->add_flag("--no-assimp", a->skip_assimp, "do not time assimp");
     cmd->add_flag("--no-bvh", a->skip_bvh, "skip the 40 MB BVH read/write figures");
-    cmd->callback([&run, a] { run = [a] { return run_bench(*a); }; });
+    auto* rcmd = cmd->add_subcommand("render", "Measure headless rendering: batch PNG/s and one `render` call's wall "
+                                                "time (prints figures)");
+    auto r = std::make_shared<RenderBenchArgs>();
+    rcmd->add_option("--recording", r->recording, "recording to draw")->capture_default_str();
+    rcmd->add_option("--size", r->size, "picture size WxH")->capture_default_str();
+    rcmd->add_option("--runs", r->runs, "timed `rosemotion render` invocations")->capture_default_str();
+    rcmd->add_option("--png-level", r->png_level, "zlib level of the PNGs")->capture_default_str();
+    rcmd->callback([&run, r] { run = [r] { return run_bench_render(*r); }; });
+    cmd->callback([&run, a, cmd] {
+        if (cmd->got_subcommand("render")) return;
+        run = [a] { return run_bench(*a); };
+    });
 }
 
 }  // namespace rosemotion::app

@@ -37,6 +37,27 @@ void main() {
     vec3 axis = B - A;
     float L = length(axis);
 
+    // Closest points of the ray and the axis segment: an estimate of the
+    // ray's distance to the surface, in pixels, decides early which
+    // fragments can be skipped (outside, or inside the rim pass's ring).
+    float s_seg = 0.0;
+    if (L > 1e-6) {
+        vec3 uu = axis / L;
+        vec3 w = ro - A;
+        float b = dot(rd, uu), d = dot(rd, w), e = dot(uu, w);
+        float den = 1.0 - b * b;
+        s_seg = den > 1e-9 ? (e - b * d) / den : 0.0;
+        s_seg = clamp(s_seg, 0.0, L);
+    }
+    vec3 Q = A + (L > 1e-6 ? axis / L : vec3(0.0)) * s_seg;
+    float tr = max(dot(Q - ro, rd), 0.0);
+    vec3 P = ro + rd * tr;
+    float sd = length(P - Q) - mix(ra, rb, L > 1e-6 ? s_seg / L : 0.0);
+    float px_world = 2.0 / (u_proj[1][1] * u_viewport.w) * (u_proj[2][3] == 0.0 ? 1.0 : max(-P.z, 1e-6));
+    float est = sd / px_world;            // about the signed distance in pixels
+    if (est > 1.5) discard;               // clearly outside
+    if (u_pass == 1 && est < -1.5) discard;  // clearly inside: the interior pass drew it
+
     float t = 1e30;
     vec3 n = vec3(0.0);
     float ta = sphere_hit(ro, rd, A, ra);
@@ -73,37 +94,16 @@ void main() {
             }
         }
     }
-
-    // Edge coverage: distance of the ray to the shape near its silhouette,
-    // in pixels (closest points of the ray and the axis segment).
-    vec3 P;
-    float sd;
-    {
-        float s_seg = 0.0;
-        if (L > 1e-6) {
-            vec3 u = axis / L;
-            vec3 w = ro - A;
-            float b = dot(rd, u), d = dot(rd, w), e = dot(u, w);
-            float den = 1.0 - b * b;
-            s_seg = den > 1e-9 ? (e - b * d) / den : 0.0;
-            s_seg = clamp(s_seg, 0.0, L);
-        }
-        vec3 Q = A + (L > 1e-6 ? axis / L : vec3(0.0)) * s_seg;
-        float tr = max(dot(Q - ro, rd), 0.0);
-        P = ro + rd * tr;
-        float rad = mix(ra, rb, L > 1e-6 ? s_seg / L : 0.0);
-        sd = length(P - Q) - rad;
-        if (t > 1e29) {
-            sd = max(sd, 0.0);
-            n = normalize(P - Q);
-            t = tr;
-        } else {
-            sd = min(sd, 0.0);
-        }
+    // Edge coverage: a miss near the silhouette is drawn as the closest
+    // point (a partial rim pixel), a hit counts as at least half covered.
+    if (t > 1e29) {
+        sd = max(sd, 0.0);
+        n = normalize(P - Q);
+        t = tr;
+    } else {
+        sd = min(sd, 0.0);
     }
     vec3 hit = ro + rd * t;
-    float depth_view = max(-hit.z, 1e-6);
-    float px_world = 2.0 / (u_proj[1][1] * u_viewport.w) * (u_proj[2][3] == 0.0 ? 1.0 : depth_view);
     float coverage = clamp(0.5 - sd / px_world, 0.0, 1.0);
     if (u_pass == 0 && coverage < 1.0) discard;
     if (u_pass == 1 && (coverage >= 1.0 || coverage <= 0.0)) discard;

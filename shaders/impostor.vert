@@ -45,24 +45,23 @@ void main() {
         gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
         return;
     }
-    // An oriented rectangle (in pixels) around both boxes, along the
-    // projected axis, widened by a pixel and a half for the anti-aliased rim.
+    // Each end's projection lies in a circle around its box centre: the
+    // ellipse's semi-major axis is at most the larger box half-size divided
+    // by the cosine of the sphere's angle off the view axis. The quad is the
+    // rectangle along the projected axis that holds both circles, widened by
+    // a pixel and a half for the anti-aliased rim.
     vec2 half_px = 0.5 * u_viewport_size;
     vec2 ca = 0.5 * (ba.xy + ba.zw) * half_px, cb = 0.5 * (bb.xy + bb.zw) * half_px;
+    vec2 ha = 0.5 * (ba.zw - ba.xy) * half_px, hb = 0.5 * (bb.zw - bb.xy) * half_px;
+    float cos_a = u_proj[2][3] == 0.0 ? 1.0 : max(-v_a.z / length(v_a.xyz), 0.2);
+    float cos_b = u_proj[2][3] == 0.0 ? 1.0 : max(-v_b.z / length(v_b.xyz), 0.2);
+    float Ra = max(ha.x, ha.y) / cos_a * 1.01, Rb = max(hb.x, hb.y) / cos_b * 1.01;
     vec2 d = cb - ca;
     vec2 u = dot(d, d) > 1e-6 ? normalize(d) : vec2(1.0, 0.0);
     vec2 v = vec2(-u.y, u.x);
-    vec2 lo = vec2(1e30), hi = vec2(-1e30);
-    for (int i = 0; i < 8; ++i) {
-        vec4 b = i < 4 ? ba : bb;
-        int k = i & 3;
-        vec2 p = vec2((k & 1) == 0 ? b.x : b.z, (k & 2) == 0 ? b.y : b.w) * half_px;
-        vec2 q = vec2(dot(p, u), dot(p, v));
-        lo = min(lo, q);
-        hi = max(hi, q);
-    }
-    lo -= 1.5;
-    hi += 1.5;
+    float ua = dot(ca, u), ub = dot(cb, u), vc = dot(ca, v);
+    vec2 lo = vec2(min(ua - Ra, ub - Rb), vc - max(Ra, Rb)) - 1.5;
+    vec2 hi = vec2(max(ua + Ra, ub + Rb), vc + max(Ra, Rb)) + 1.5;
     vec2 q = mix(lo, hi, corner);
     vec2 p = (u * q.x + v * q.y) / half_px;
     gl_Position = vec4(p, 0.0, 1.0);
