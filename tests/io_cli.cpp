@@ -25,7 +25,8 @@ int count_lines(const std::string& s) {
 
 TEST_CASE("cli: --help on every subcommand") {
     for (std::vector<std::string> sub : {std::vector<std::string>{"info"}, {"convert"}, {"bench"}, {"anybody"},
-                                         {"anybody", "cut"}, {"anybody", "run"}, {"anybody", "results"}}) {
+                                         {"anybody", "cut"}, {"anybody", "run"}, {"anybody", "results"}, {"render"},
+                                         {"bench", "render"}}) {
         std::vector<std::string> argv{testutil::exe()};
         argv.insert(argv.end(), sub.begin(), sub.end());
         argv.push_back("--help");
