@@ -272,6 +272,7 @@ void draw_frame(Renderer& r, const Inputs& in, const RenderArgs& a, const Plan& 
                 const Viewport& vp) {
     Scene s = build_scene(in, a, plan, frame);
     s.grid_spacing = spacing;
+    s.show_scale = plan.kind != Plan::Sheet;  // a sheet says it once, in its header
     r.draw(s, plan.camera, vp);
     if (a.caption)
         r.draw_text(frame_caption(in.main, frame), 0.6 * std::clamp(vp.height / 40.0, 10.0, 22.0),
@@ -306,9 +307,13 @@ int render_sheet(const Inputs& in, const RenderArgs& a, Plan& plan) {
     const Rgb paper{1, 1, 1};
     r.fill(all, paper);
     std::string name = fs::path(a.input).filename().string();
-    char head[512];
-    std::snprintf(head, sizeof head, "%s  \xC2\xB7  %zu of %d frames  \xC2\xB7  %s view", name.c_str(), plan.frames.size(),
-                  in.main.frames(), a.camera.empty() ? a.view.c_str() : ("camera " + a.camera).c_str());
+    char head[512], grid[64] = "";
+    if (!a.no_grid)
+        std::snprintf(grid, sizeof grid, "  \xC2\xB7  grid %g%s%s", spacing, in.main.unit().empty() ? "" : " ",
+                      in.main.unit().c_str());
+    std::snprintf(head, sizeof head, "%s  \xC2\xB7  %zu of %d frames  \xC2\xB7  %s view%s", name.c_str(),
+                  plan.frames.size(), in.main.frames(), a.camera.empty() ? a.view.c_str() : ("camera " + a.camera).c_str(),
+                  grid);
     r.draw_text(head, gap, 0.5 * (head_h - head_px * 1.2), head_px, RenderStyle{}.text, TextAlign::Left, all);
     for (std::size_t i = 0; i < plan.frames.size(); ++i) {
         int col = static_cast<int>(i) % C, row = static_cast<int>(i) / C;
