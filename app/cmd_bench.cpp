@@ -23,6 +23,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <thread>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -48,7 +49,7 @@ double now_s() {
 
 // Runs a program (argument vector, no shell) with its output discarded;
 // returns the wall time, or -1 if it could not run or failed.
-double time_program(const std::vector<std::string>& argv) {
+double time_program(const std::vector<std::string>& argv, double* cpu_s = nullptr) {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
@@ -62,8 +63,11 @@ double time_program(const std::vector<std::string>& argv) {
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) return -1;
     int status = 0;
-    waitpid(pid, &status, 0);
+    rusage ru{};
+    wait4(pid, &status, 0, &ru);
     double t = now_s() - t0;
+    if (cpu_s)
+        *cpu_s = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
     return (WIFEXITED(status) && WEXITSTATUS(status) == 0) ? t : -1;
 }
 
@@ -234,6 +238,17 @@ struct RenderBenchArgs {
     int png_level = 2;
 };
 
+double cpu_now_s() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+double load_average() {
+    double l[1] = {0};
+    return getloadavg(l, 1) == 1 ? l[0] : -1;
+}
+
 std::string self_exe() {
     char buf[4096];
     ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -249,22 +264,32 @@ int run_bench_render(const RenderBenchArgs& a) {
     std::string dir = std::filesystem::temp_directory_path().string() + "/rosemotion-bench-render-" +
                       std::to_string(getpid());
     std::filesystem::create_directories(dir);
-    std::printf("rosemotion bench render: %s at %dx%d, %u hardware threads\n", a.recording.c_str(), w, h,
-                std::thread::hardware_concurrency());
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    std::printf("rosemotion bench render: %s at %dx%d, %u hardware threads, load average %.2f at the start\n"
+                "  (wall times suffer when other work shares the cores; CPU times, llvmpipe's threads included, "
+                "do not)\n", a.recording.c_str(), w, h, cores, load_average());
 
     // Batch: the `render --frames` loop (one context, PNGs encoded on a worker
     // thread while the next frame renders), set-up excluded.
+    double c0 = cpu_now_s();
     BatchTiming only = time_batch_render(a.recording, w, h, dir, false, a.png_level, 1 << 30);
+    double c1 = cpu_now_s();
     std::printf("  GL: %s\n", only.gl.c_str());
     std::printf("  render + read-back only      %4d frames in %6.3f s = %6.1f frames/s (%.1f ms a frame)\n", only.images,
                 only.seconds, only.images / only.seconds, 1e3 * only.seconds / only.images);
     BatchTiming batch = time_batch_render(a.recording, w, h, dir, true, a.png_level, 1 << 30);
+    double c2 = cpu_now_s();
     std::uintmax_t bytes = 0;
     for (auto& e : std::filesystem::directory_iterator(dir)) bytes += e.file_size();
     std::printf("  batch to PNG (zlib level %d)  %4d PNGs   in %6.3f s = %6.1f PNG/s   (%.0f kB each)   "
                 "[target >= 30 PNG/s: %s]\n",
                 a.png_level, batch.images, batch.seconds, batch.images / batch.seconds,
                 bytes / 1024.0 / std::max(batch.images, 1), batch.images / batch.seconds >= 30 ? "met" : "NOT met");
+    // CPU per PNG (set-up of each run included, so an upper bound): what
+    // the cores could do if nothing else ran.
+    double cpu_png = (c2 - c1) / batch.images, cpu_frame = (c1 - c0) / only.images;
+    std::printf("  CPU time: %.1f ms a frame rendered, %.1f ms a PNG (render + encode, all threads) = %.0f PNG/s "
+                "on %u idle cores\n", 1e3 * cpu_frame, 1e3 * cpu_png, cores / cpu_png, cores);
     // One PNG encoding on this thread, for the split.
     {
         render::Image img = render::read_png(dir + "/frame_000001.png");
@@ -280,18 +305,21 @@ int run_bench_render(const RenderBenchArgs& a) {
     // One `rosemotion render` invocation, start-up included, as a user runs it.
     auto invocation = [&](bool cold) {
         if (cold) setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
-        std::vector<double> t;
+        std::vector<double> t, c;
         for (int i = 0; i < a.runs; ++i) {
+            double cpu = 0;
             double s = time_program({self_exe(), "render", a.recording, "--frame", "60", "--size", a.size, "--out",
-                                     dir + "/one.png", "--quiet"});
-            if (s >= 0) t.push_back(s);
+                                     dir + "/one.png", "--quiet"}, &cpu);
+            if (s >= 0) t.push_back(s), c.push_back(cpu);
         }
         if (cold) unsetenv("MESA_SHADER_CACHE_DISABLE");
         std::sort(t.begin(), t.end());
-        return t;
+        std::sort(c.begin(), c.end());
+        return std::make_pair(t, c);
     };
     invocation(false);  // fills Mesa's shader cache, as any earlier run would have
-    auto warm = invocation(false), cold = invocation(true);
+    auto [warm, warm_cpu] = invocation(false);
+    auto [cold, cold_cpu] = invocation(true);
     if (warm.empty() || cold.empty()) {
         std::printf("  one invocation: `rosemotion render` failed\n");
     } else {
@@ -299,8 +327,11 @@ int run_bench_render(const RenderBenchArgs& a) {
                     "[target <= 300 ms: %s]\n",
                     a.size.c_str(), a.runs, 1e3 * warm[warm.size() / 2], 1e3 * warm.front(),
                     warm[warm.size() / 2] <= 0.3 ? "met" : "NOT met");
+        std::printf("    CPU time of a call (user + system, all threads): median %.0f ms\n",
+                    1e3 * warm_cpu[warm_cpu.size() / 2]);
         std::printf("    same without Mesa's shader cache (MESA_SHADER_CACHE_DISABLE=true, shaders JIT-compiled "
-                    "every run): median %.0f ms\n", 1e3 * cold[cold.size() / 2]);
+                    "every run): median %.0f ms, CPU %.0f ms\n", 1e3 * cold[cold.size() / 2],
+                    1e3 * cold_cpu[cold_cpu.size() / 2]);
     }
     std::filesystem::remove_all(dir);
     return 0;
