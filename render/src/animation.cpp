@@ -309,8 +309,16 @@ Figure Animation::motion_figure(const std::vector<JointPose>& pose) const {
     for (std::size_t j = 0; j < pose.size(); ++j)
         if (sk.joints[j].parent >= 0)
             lengths.push_back(norm(pose[j].position - pose[static_cast<std::size_t>(sk.joints[j].parent)].position));
+    // Joint size from the typical bone, but not below 1 % of the figure's
+    // extent: a body with finger bones has a short median bone.
     double s = median(lengths, 1.0);
-    double rj = 0.12 * s, rb = 0.085 * s;
+    Vec3 lo = pose.empty() ? Vec3{} : pose[0].position, hi = lo;
+    for (const JointPose& p : pose)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p.position[k]);
+            hi[k] = std::max(hi[k], p.position[k]);
+        }
+    double rj = std::max(0.12 * s, 0.01 * norm(hi - lo)), rb = 0.7 * rj;
     Figure f;
     std::vector<int> side(pose.size(), 0);
     for (std::size_t j = 0; j < pose.size(); ++j) {
