@@ -24,6 +24,7 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)   # AnyBody's .anydata.h5 
 find_package(TinyGLTF REQUIRED)
 find_package(PNG REQUIRED)                                # libpng-dev
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)       # libstb-dev (stb_truetype)
+find_package(ZLIB REQUIRED)   # CRC32 of take chunks
 
 # Warnings for our own targets only.
 add_library(rosemotion_warnings INTERFACE)
@@ -36,7 +37,9 @@ add_library(rosemotion_engine STATIC ${ROSEMOTION_ENGINE_SOURCES})
 target_include_directories(rosemotion_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/include)
 target_link_libraries(rosemotion_engine
   PUBLIC Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float PkgConfig::HDF5 TinyGLTF::TinyGLTF rosemotion_warnings)
+  PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float PkgConfig::HDF5 TinyGLTF::TinyGLTF ZLIB::ZLIB rosemotion_warnings)
+# PIC: the stand-in LeapC library the capture tests build links the engine.
+set_target_properties(rosemotion_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The solver's angle kernel is written to vectorise (target_clones picks
 # AVX-512, AVX2 or baseline at run time); errno-free maths lets it.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/src/solver.cpp PROPERTIES

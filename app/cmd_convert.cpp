@@ -233,7 +233,7 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
     auto* cmd = app.add_subcommand("convert", "Convert a recording or BVH file to BVH, a CSV angle table, glTF 2.0 "
                                               "(.glb / .gltf) or AnyBody interpolation files");
     auto a = std::make_shared<ConvertArgs>();
-    cmd->add_option("IN", a->in, "Leap recording (.json, .json.lz, JSON lines) or BVH file")->required();
+    cmd->add_option("IN", a->in, "Leap recording (.json, .json.lz, JSON lines), take (.take) or BVH file")->required();
     cmd->add_option("OUT", a->out, "output file (the extension picks the format: .bvh, .csv, .glb, or .gltf with a "
                                    ".bin of the same stem beside it) or, with --to anybody, a folder")->required();
     cmd->add_option("--to", a->to, "output format: bvh, csv or anybody (Finger1..5, Wrist, Elbow, TimeSeries and "

@@ -58,6 +58,20 @@ int run_info(const std::string& path) {
                 ids.size());
     std::printf("joints:     %d-node hand skeleton per hand (%s)\n", kHandNodes,
                 right ? "Leap_Root, RightElbow, RightHand, ..." : "Leap_Root, LeftElbow, LeftHand, ...");
+    if (in.take_file) {
+        const TakeFileContents& tf = *in.take_file;
+        const TakeMetadata& m = tf.metadata;
+        std::printf("recorded:   %s from %s%s%s\n", m.start_time.empty() ? "?" : m.start_time.c_str(),
+                    m.source.c_str(), m.host.empty() ? "" : " on ", m.host.c_str());
+        std::printf("settings:   hand %s, %s\n", m.hand.c_str(),
+                    m.fps_setting > 0 ? ("fps " + std::to_string(m.fps_setting)).c_str() : "every frame kept");
+        if (tf.end)
+            std::printf("stopped:    %s (%lld frames from the source, %lld recorded, %lld dropped)\n",
+                        tf.end->stop_reason.c_str(), static_cast<long long>(tf.end->frames_from_source),
+                        static_cast<long long>(tf.end->frames_recorded), static_cast<long long>(tf.end->frames_dropped));
+        std::printf("take file:  %s\n", tf.recovery.summary().c_str());
+        if (!tf.events.empty()) std::printf("events:     %zu (first: %s)\n", tf.events.size(), tf.events.front().text.c_str());
+    }
     std::printf("bases:      %s\n", t.info.bases_reconstructed ? "reconstructed from joint positions (hinge-axis method)"
                                                                : "from the recording");
     std::printf("arm:        %s\n", t.info.arm_estimated ? "estimated (no arm data in the recording)"
@@ -71,7 +85,7 @@ int run_info(const std::string& path) {
 void add_info_command(CLI::App& app, CommandRunner& run) {
     auto* cmd = app.add_subcommand("info", "Print what a recording or BVH file holds");
     auto path = std::make_shared<std::string>();
-    cmd->add_option("FILE", *path, "Leap recording (.json, .json.lz, JSON lines) or BVH file")->required();
+    cmd->add_option("FILE", *path, "Leap recording (.json, .json.lz, JSON lines), take (.take) or BVH file")->required();
     cmd->callback([&run, path] { run = [path] { return run_info(*path); }; });
 }
 

@@ -2,6 +2,7 @@
 
 #include "rosemotion/io_util.hpp"
 #include "rosemotion/leap_recording.hpp"
+#include "rosemotion/take_file.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -20,6 +21,14 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 
 LoadedInput load_input(const std::string& path) {
     std::string bytes = read_file(path);
+    if (is_take_file(bytes)) {
+        LoadedInput in;
+        in.kind = InputKind::Take;
+        in.take_file = parse_take_file(bytes, path);
+        in.take = std::move(in.take_file->take);
+        in.take_file->take = Take{};
+        return in;
+    }
     std::string l = lower(path);
     bool bvh = ends_with(l, ".bvh");
     if (!bvh) {

@@ -1,23 +1,26 @@
-// Loading any input the CLI accepts: Leap recordings and BVH files.
+// Loading any input the CLI accepts: Leap recordings, takes and BVH files.
 #pragma once
 
 #include "rosemotion/bvh.hpp"
 #include "rosemotion/hand.hpp"
+#include "rosemotion/take_file.hpp"
 
 #include <optional>
 #include <string>
 
 namespace rosemotion::app {
 
-enum class InputKind { LeapRecording, Bvh };
+enum class InputKind { LeapRecording, Take, Bvh };
 
 struct LoadedInput {
     InputKind kind;
-    std::optional<Take> take;        ///< Leap recordings
+    std::optional<Take> take;        ///< Leap recordings and takes
+    std::optional<TakeFileContents> take_file;  ///< takes: metadata, end, events, recovery (take moved out)
     std::optional<BvhReadResult> bvh;
 };
 
-/// Decides by extension (.bvh) or content and reads the file.
+/// Decides by content (take magic, BVH HIERARCHY) or extension (.bvh) and
+/// reads the file.
 LoadedInput load_input(const std::string& path);
 
 }  // namespace rosemotion::app

@@ -49,4 +49,10 @@ std::array<double, 4> rotation_to_quat(const Mat3& r) {
     return q;
 }
 
+void basis_to_quat(const Mat3& R, double q[4]) {
+    std::array<double, 4> r = rotation_to_quat(R);
+    if (!std::isfinite(r[0] + r[1] + r[2] + r[3])) r = {0, 0, 0, 1};  // degenerate basis
+    for (int i = 0; i < 4; ++i) q[i] = r[static_cast<std::size_t>(i)];
+}
+
 }  // namespace rosemotion

@@ -89,6 +89,9 @@ Mat3 rot_axis_deg(int axis, double deg);
 
 /// Quaternion (Hamilton, w last as in LeapC) to a basis (columns = axes).
 Mat3 quat_to_basis(double x, double y, double z, double w);
+/// rotation_to_quat into an array, with the identity for a degenerate
+/// (zero) basis instead of NaNs (the take writer's packing).
+void basis_to_quat(const Mat3& basis, double q[4]);
 
 /// Unit quaternion {x, y, z, w} (w last) of a rotation matrix, the inverse
 /// of quat_to_basis (Shepperd's method, normalised, w >= 0). `r` must be a
