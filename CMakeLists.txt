@@ -89,10 +89,23 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/render/src/font_data.cpp
   OBJECT_DEPENDS ${ROSEMOTION_FONT_FILE}
   COMPILE_DEFINITIONS "ROSEMOTION_FONT_FILE=\"${ROSEMOTION_FONT_FILE}\"")
 
+# ---- capture: frame sources, the capture thread, USB presence -------------------
+# Kept out of the engine: it holds the USB, WebSocket and dlopen code.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)          # libusb-1.0-0-dev
+pkg_check_modules(LIBWEBSOCKETS REQUIRED IMPORTED_TARGET libwebsockets) # libwebsockets-dev
+message(STATUS "rosemotion: capture with libusb ${LIBUSB_VERSION}, libwebsockets ${LIBWEBSOCKETS_VERSION}, LeapC by dlopen")
+file(GLOB ROSEMOTION_CAPTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/capture/*.cpp)
+add_library(rosemotion_capture STATIC ${ROSEMOTION_CAPTURE_SOURCES})
+target_include_directories(rosemotion_capture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/engine/capture/include)
+target_link_libraries(rosemotion_capture
+  PUBLIC rosemotion_engine
+  PRIVATE PkgConfig::LIBUSB PkgConfig::LIBWEBSOCKETS ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json rosemotion_warnings)
+
 # ---- the command-line tool --------------------------------------------------------
 file(GLOB ROSEMOTION_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(rosemotion ${ROSEMOTION_APP_SOURCES})
-target_link_libraries(rosemotion PRIVATE rosemotion_engine rosemotion_render CLI11::CLI11 rosemotion_warnings)
+target_link_libraries(rosemotion PRIVATE rosemotion_engine rosemotion_render rosemotion_capture CLI11::CLI11 rosemotion_warnings)
 target_compile_definitions(rosemotion PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}"
   ROSEMOTION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_target_properties(rosemotion PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -7,11 +7,12 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 debs=(
   build-essential cmake pkg-config git ca-certificates
   nlohmann-json3-dev libcli11-dev libfast-float-dev doctest-dev libeigen3-dev
-  assimp-utils libassimp-dev zlib1g-dev  # libassimp-dev's CMake config names libz.so
+  assimp-utils libassimp-dev zlib1g-dev  # libassimp-dev's CMake config names libz.so; zlib: take chunk CRC32
   libhdf5-dev hdf5-tools  # AnyBody study outputs (.anydata.h5); h5dump/h5ls check our reader in the tests
   libtinygltf-dev  # glTF export (a shared library built with system nlohmann-json and stb)
   libosmesa6-dev libgl-dev  # renderer: OSMesa headless GL (libOSMesa.so.8, llvmpipe), GL/glcorearb.h
   libpng-dev libstb-dev fonts-dejavu-core  # renderer: PNG files, stb_truetype, the embedded label font
+  libwebsockets-dev libusb-1.0-0-dev     # capture: Leap WebSocket client, USB presence of Leap sensors
 )
 need_node=1
 if command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; then need_node=0; fi

@@ -1,9 +1,9 @@
 find_package(doctest REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-# One doctest executable per tier; ctest labels them (core, io, interop, render).
+# One doctest executable per tier; ctest labels them (core, io, capture, interop, render).
 set(ROSEMOTION_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
-foreach(tier core io interop render)
+foreach(tier core io capture interop render)
   file(GLOB tier_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}_*.cpp)
   if(NOT tier_sources)
     continue()
@@ -18,6 +18,9 @@ foreach(tier core io interop render)
     ROSEMOTION_BINARY_DIR="${CMAKE_BINARY_DIR}"
     ROSEMOTION_EXE="$<TARGET_FILE:rosemotion>")
   add_dependencies(test_${tier} rosemotion)
+  if(tier STREQUAL "capture")
+    target_link_libraries(test_${tier} PRIVATE rosemotion_capture)
+  endif()
   add_test(NAME ${tier} COMMAND test_${tier})
   set_tests_properties(${tier} PROPERTIES LABELS ${tier} TIMEOUT 900)
 endforeach()

@@ -7,6 +7,7 @@
 
 #include "rosemotion/error.hpp"
 #include "rosemotion/io_util.hpp"
+#include "rosemotion/leap_recording.hpp"
 
 #include <nlohmann/json.hpp>
 #include <zlib.h>
@@ -682,5 +683,11 @@ TakeFileContents parse_take_file(std::string_view b, const std::string& name) {
 }
 
 TakeFileContents read_take_file(const std::string& path) { return parse_take_file(read_file(path), path); }
+
+Take read_take_or_recording(const std::string& path) {
+    std::string bytes = read_file(path);
+    if (is_take_file(bytes)) return std::move(parse_take_file(bytes, path).take);
+    return parse_leap_recording(bytes, path);
+}
 
 }  // namespace rosemotion

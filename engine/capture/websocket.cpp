@@ -1,0 +1,5 @@
+#include "rosemotion/capture/frame_source.hpp"
+#include <stdexcept>
+namespace rosemotion::capture {
+std::unique_ptr<FrameSource> make_websocket_source(const std::string&) { throw std::invalid_argument("the WebSocket source is not available in this build yet"); }
+}
