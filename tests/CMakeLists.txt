@@ -25,6 +25,23 @@ foreach(tier core io capture interop render)
   set_tests_properties(${tier} PROPERTIES LABELS ${tier} TIMEOUT 900)
 endforeach()
 
+# Stand-in libLeapC libraries for the LeapC source tests (leapc_stub/), one per
+# layout family of docs/leap.md 5: build/tests/leapc-v{3,4,5}/libLeapC.so.
+if(TARGET test_capture)
+  foreach(v 3 4 5)
+    add_library(leapc_stub_v${v} SHARED leapc_stub/stub_leapc.cpp)
+    target_compile_definitions(leapc_stub_v${v} PRIVATE STUB_LEAPC_MAJOR=${v})
+    target_include_directories(leapc_stub_v${v} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../engine/capture)
+    target_link_libraries(leapc_stub_v${v} PRIVATE rosemotion_engine rosemotion_warnings)
+    # Export only the Leap* functions, not the engine linked into it.
+    target_link_options(leapc_stub_v${v} PRIVATE -Wl,--exclude-libs,ALL)
+    set_target_properties(leapc_stub_v${v} PROPERTIES OUTPUT_NAME LeapC SOVERSION ${v}
+      CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/leapc-v${v})
+    add_dependencies(test_capture leapc_stub_v${v})
+  endforeach()
+  target_compile_definitions(test_capture PRIVATE ROSEMOTION_LEAPC_STUB_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+endif()
+
 # The interop tier also reads the files we write with the assimp library
 # (Debian libassimp-dev, installed by scripts/setup.sh). Without it the
 # interop tests fail with a message saying so; other tiers are unaffected.

@@ -1,6 +1,7 @@
 // Source names to sources (sources.hpp).
 #include "rosemotion/capture/sources.hpp"
 
+#include "rosemotion/capture/leapc.hpp"
 #include "rosemotion/capture/replay.hpp"
 #include "rosemotion/capture/synthetic.hpp"
 
@@ -8,7 +9,6 @@
 
 namespace rosemotion::capture {
 
-std::unique_ptr<FrameSource> make_leapc_source(const std::string& library);   // leapc.cpp
 std::unique_ptr<FrameSource> make_websocket_source(const std::string& url);   // websocket.cpp
 
 namespace {
