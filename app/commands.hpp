@@ -16,6 +16,7 @@ void add_convert_command(CLI::App& app, CommandRunner& run);
 void add_bench_command(CLI::App& app, CommandRunner& run);
 void add_render_command(CLI::App& app, CommandRunner& run);
 void add_record_command(CLI::App& app, CommandRunner& run);
+void add_devices_command(CLI::App& app, CommandRunner& run);
 CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run);  ///< the `anybody` group (cut, ...)
 
 /// Parses "A:B" (1-based, inclusive; either side may be empty).

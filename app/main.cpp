@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     rosemotion::app::add_convert_command(app, run);
     rosemotion::app::add_render_command(app, run);
     rosemotion::app::add_record_command(app, run);
+    rosemotion::app::add_devices_command(app, run);
     rosemotion::app::add_bench_command(app, run);
     rosemotion::app::add_anybody_command(app, run);
     try {
