@@ -357,8 +357,10 @@ void add_bench_command(CLI::App& app, CommandRunner& run) {
     rcmd->add_option("--runs", r->runs, "timed `rosemotion render` invocations")->capture_default_str();
     rcmd->add_option("--png-level", r->png_level, "zlib level of the PNGs")->capture_default_str();
     rcmd->callback([&run, r] { run = [r] { return run_bench_render(*r); }; });
+    add_bench_capture_command(*cmd, run);
     cmd->callback([&run, a, cmd] {
-        if (cmd->got_subcommand("render")) return;
+        // `bench render` and `bench capture` set their own runners.
+        if (cmd->got_subcommand("render") || cmd->got_subcommand("capture")) return;
         run = [a] { return run_bench(*a); };
     });
 }

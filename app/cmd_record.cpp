@@ -185,6 +185,7 @@ int run_record(const RecordArgs& a) {
     end.frames_recorded = recorded;
     end.frames_dropped = s.frames_dropped;
     end.hands_dropped = s.hands_dropped;
+    end.device = cap.device();
     writer->close(end);
     print_status(true);
     std::printf("%s: %lld frames (%.3f s of take time) from %s; stopped: %s; %lld dropped\n", a.out.c_str(),

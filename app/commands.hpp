@@ -17,6 +17,8 @@ void add_bench_command(CLI::App& app, CommandRunner& run);
 void add_render_command(CLI::App& app, CommandRunner& run);
 void add_record_command(CLI::App& app, CommandRunner& run);
 void add_devices_command(CLI::App& app, CommandRunner& run);
+/// `bench capture`, a subcommand of `bench`.
+void add_bench_capture_command(CLI::App& bench, CommandRunner& run);
 CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run);  ///< the `anybody` group (cut, ...)
 
 /// Parses "A:B" (1-based, inclusive; either side may be empty).

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The main job on the bundled default: install, build, convert the bundled
-# real Leap recording to BVH and CSV and print a summary.
+# The main job on the bundled defaults: install, build, convert the bundled
+# real Leap recording to BVH and CSV, record a few seconds of the synthetic
+# hand (the default source for anyone without a sensor) and convert that,
+# and say which tracking sources this machine has.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/setup.sh"
@@ -11,4 +13,10 @@ mkdir -p "$out"
 "$here/build/rosemotion" convert "$here/assets/pinch-57fps.json.lz" "$out/pinch.bvh"
 "$here/build/rosemotion" convert "$here/assets/pinch-57fps.json.lz" "$out/pinch.csv"
 "$here/build/rosemotion" info "$out/pinch.bvh"
-echo "demo: wrote $out/pinch.bvh and $out/pinch.csv"
+# No sensor needed: record three seconds of the synthetic hand and convert them.
+rm -f "$out/synthetic.take"
+"$here/build/rosemotion" record --source synthetic --duration 3 --hand right --out "$out/synthetic.take"
+"$here/build/rosemotion" info "$out/synthetic.take"
+"$here/build/rosemotion" convert "$out/synthetic.take" "$out/synthetic.bvh"
+"$here/build/rosemotion" devices --timeout 500
+echo "demo: wrote $out/pinch.bvh, $out/pinch.csv, $out/synthetic.take and $out/synthetic.bvh"

@@ -171,6 +171,9 @@ TEST_CASE("leapc: left and right hands through LeapC's proper rotations, via ros
     check_same(got.take.frames, file);
     CHECK(got.metadata.source == "leapc");
     CHECK(got.metadata.device.find("LeapC") == 0);
+    REQUIRE(got.end.has_value());
+    CHECK(got.end->device == "LeapC client 5.13.1, service 5.13.2, Leap Motion Controller 2, serial STUB-0042");
+    CHECK(got.take.info.device.find("serial STUB-0042") != std::string::npos);
     // Angles of both hands survive the trip to 0.01 deg.
     for (HandType side : {HandType::Left, HandType::Right}) {
         SolveOptions o;

@@ -246,3 +246,21 @@ TEST_CASE("record: bad usage and bad sources") {
     CHECK(r.exit_code == 0);
     CHECK(read_take_file(dir + "/exists.take").take.frames.size() == 3);
 }
+
+TEST_CASE("record, devices, bench capture: --help; the capture benchmark prints its figures") {
+    for (std::vector<std::string> sub : {std::vector<std::string>{"record"}, {"devices"}, {"bench", "capture"}}) {
+        std::vector<std::string> argv{testutil::exe()};
+        argv.insert(argv.end(), sub.begin(), sub.end());
+        argv.push_back("--help");
+        auto r = testutil::run(argv);
+        CAPTURE(sub.back());
+        CHECK(r.exit_code == 0);
+        CHECK(r.out.find("Usage") != std::string::npos);
+    }
+    // A short run: figures are printed, never asserted against targets here.
+    auto r = testutil::run({testutil::exe(), "bench", "capture", "--seconds", "0.3"});
+    REQUIRE(r.exit_code == 0);
+    for (const char* s : {"300 from the source, 300 recorded", "latency     source -> consumer p50",
+                          "bytes per recorded hand frame", "take writer:", "x real time", "pipeline without pacing"})
+        CHECK(r.out.find(s) != std::string::npos);
+}

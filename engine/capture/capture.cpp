@@ -76,6 +76,10 @@ void Capture::start() {
             p.set_exception(std::current_exception());
             return;
         }
+        {
+            std::lock_guard<std::mutex> lock(info_mutex_);
+            device_ = source_->device();
+        }
         p.set_value();
         thread_main();
     });

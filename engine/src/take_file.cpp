@@ -419,7 +419,8 @@ void TakeWriter::close(const TakeEnd& end) {
                {"frames_from_source", end.frames_from_source},
                {"frames_recorded", end.frames_recorded},
                {"frames_dropped", end.frames_dropped},
-               {"hands_dropped", end.hands_dropped}};
+               {"hands_dropped", end.hands_dropped},
+               {"device", end.device}};
         try {
             write_chunk(TakeChunkType::End, j.dump(), 1);
             if (::fdatasync(fd_) != 0 && errno != EINVAL)
@@ -631,6 +632,7 @@ TakeFileContents parse_take_file(std::string_view b, const std::string& name) {
                 e.frames_recorded = j.value("frames_recorded", std::int64_t{0});
                 e.frames_dropped = j.value("frames_dropped", std::int64_t{0});
                 e.hands_dropped = j.value("hands_dropped", std::int64_t{0});
+                e.device = j.value("device", std::string());
                 c.end = e;
                 rec.closed = true;
             } catch (const json::exception&) {
@@ -656,7 +658,8 @@ TakeFileContents parse_take_file(std::string_view b, const std::string& name) {
     TakeInfo& info = c.take.info;
     info.format = "rosemotion take (format version " + std::to_string(version) + ")";
     info.source = name;
-    info.device = c.metadata.source + (c.metadata.device.empty() ? "" : " (" + c.metadata.device + ")");
+    const std::string& dev = c.end && !c.end->device.empty() ? c.end->device : c.metadata.device;
+    info.device = c.metadata.source + (dev.empty() ? "" : " (" + dev + ")");
     info.declared_frame_rate = c.metadata.nominal_rate_hz;
     info.declared_frames = c.end ? c.end->frames_recorded : -1;
     if (!rec.closed || !rec.problems.empty()) {

@@ -113,6 +113,7 @@ struct TakeEnd {
     std::int64_t frames_recorded = 0;
     std::int64_t frames_dropped = 0;   ///< lost in the capture ring (consumer too slow)
     std::int64_t hands_dropped = 0;    ///< beyond kTakeMaxHands in a frame
+    std::string device;                ///< the source's device description at the end (known by then)
 };
 
 struct TakeEvent {
