@@ -165,12 +165,15 @@ TEST_CASE("record: a paced replay never runs ahead of its timestamps") {
     REQUIRE(r.exit_code == 0);
     Take t = read_take_file(dir + "/p.take").take;
     REQUIRE(t.frames.size() == 133);
+    // The source releases frame i no earlier than (ts_i - ts_0) / 8 after it
+    // started; frame 0 itself may be released late (the thread was not
+    // scheduled yet), so allow 50 ms of that. Unpaced, the whole 290 ms
+    // would pass in about 1 ms.
     for (const Frame& f : t.frames) {
         const double due_us = static_cast<double>(f.timestamp_us - t.frames[0].timestamp_us) / 8;
-        // Host times are taken after the source released the frame; 1 ms of
-        // slack for the clock read of the first frame.
-        REQUIRE(static_cast<double>(f.host_time_us - t.frames[0].host_time_us) >= due_us - 1000);
+        REQUIRE(static_cast<double>(f.host_time_us - t.frames[0].host_time_us) >= due_us - 50000);
     }
+    CHECK(t.frames.back().host_time_us - t.frames.front().host_time_us > 200000);
 }
 
 TEST_CASE("record: SIGINT stops cleanly with a complete take") {
