@@ -65,7 +65,7 @@ Probe probe(capture::FrameSource& src, int timeout_ms) {
 }
 
 volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_devices_signal(int) { g_stop = 1; }
+void devices_signal_handler(int) { g_stop = 1; }
 
 int run_devices(const DevicesArgs& a) {
     capture::UsbScan usb = capture::scan_usb();
@@ -113,7 +113,7 @@ int run_devices(const DevicesArgs& a) {
                     mon.uses_hotplug() ? "hotplug events" : "polling every second");
         std::fflush(stdout);
         struct sigaction sa {};
-        sa.sa_handler = on_devices_signal;
+        sa.sa_handler = devices_signal_handler;
         sigemptyset(&sa.sa_mask);
         sigaction(SIGINT, &sa, nullptr);
         sigaction(SIGTERM, &sa, nullptr);

@@ -19,7 +19,7 @@ namespace rosemotion::app {
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+void record_signal_handler(int sig) { g_signal = sig; }
 
 struct RecordArgs {
     std::string source = "synthetic", out, hand = "both", leapc_library;
@@ -71,7 +71,7 @@ int run_record(const RecordArgs& a) {
     capture::Capture cap(std::move(source), co);
 
     struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
+    sa.sa_handler = record_signal_handler;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
