@@ -45,15 +45,6 @@ Mat3 rot_about(Vec3 u, double deg) {
                  {u.z * u.x * k - u.y * s, u.z * u.y * k + u.x * s, c + u.z * u.z * k}}};
 }
 
-// Orthonormal basis closest in spirit to m: keep the bone axis z, then x.
-Mat3 orthonormalise(const Mat3& m) {
-    Vec3 z = normalized(m.col(2));
-    Vec3 x = m.col(0);
-    x = normalized(x - z * dot(x, z));
-    Vec3 y = cross(z, x);
-    return Mat3::from_columns(x, y, z);
-}
-
 Mat3 local_rotation(const Vec3& a) { return rot_x_deg(a.x) * rot_y_deg(a.y) * rot_z_deg(a.z); }
 
 // Node of finger f, bone b (thumb bones 1..3, finger bones 0..3).
@@ -155,11 +146,11 @@ void motion_at(SyntheticMotion m, double t, double k, std::array<Anat, kHandNode
             out[1].twist += 75 * std::sin(2 * kPi * t / T) * k;
             break;
         case SyntheticMotion::ThumbOpposition:
-            out[kNodes.node[kThumb][1]].flex += 35 * s * k;
-            out[kNodes.node[kThumb][1]].abd += 30 * s * k;
+            out[kNodes.node[kThumb][1]].flex += 40 * s * k;
+            out[kNodes.node[kThumb][1]].abd += -45 * s * k;
             out[kNodes.node[kThumb][1]].twist += 30 * s * k;
-            out[kNodes.node[kThumb][2]].flex += 25 * s * k;
-            out[kNodes.node[kThumb][3]].flex += 25 * s * k;
+            out[kNodes.node[kThumb][2]].flex += 30 * s * k;
+            out[kNodes.node[kThumb][3]].flex += 30 * s * k;
             out[kNodes.node[4][1]].flex += 30 * s * k;
             out[kNodes.node[3][1]].flex += 15 * s * k;
             break;
@@ -201,9 +192,33 @@ const char* synthetic_motion_names() {
 }
 
 SyntheticHand::SyntheticHand(SyntheticMotion motion, std::uint64_t seed) : motion_(motion), seed_(seed) {
-    HandTrack none;
-    std::array<Mat3, kHandNodes> a = reference_bases(none, ReferenceMode::AnyBodyHorizontal);
-    for (int n = 0; n < kHandNodes; ++n) rest_[n] = n == 0 || hand_node_is_end(n) ? Mat3::identity() : orthonormalise(a[n]);
+    // Segment directions of the AnyBody neutral posture in Leap coordinates
+    // (P = K r0, pipeline.md 3): forearm, hand, and each finger's straight,
+    // slightly fanned-out line; the lateral axis is the pinky side (+x for a
+    // right hand held palm down) made perpendicular to the bone, the thumb
+    // rolled about its own axis as Leap's thumb bases are (leap.md 2.2).
+    const NeutralPose& pose = anybody_neutral_pose(ReferenceMode::AnyBodyHorizontal);
+    const Mat3 K{{{0, 0, 1}, {0, 1, 0}, {-1, 0, 0}}};
+    const auto& parents = hand_node_parents();
+    auto P = [&](int n) { return K * pose.r0_m[n] * 1000.0; };
+    auto rest_from = [](Vec3 dir, double roll_deg) {
+        Vec3 z = normalized(-dir);
+        Vec3 x = normalized(Vec3{1, 0, 0} - z * z.x);
+        Mat3 b = Mat3::from_columns(x, cross(z, x), z);
+        return roll_deg == 0 ? b : rot_about(z, roll_deg) * b;
+    };
+    rest_.fill(Mat3::identity());
+    for (int n = 1; n < kHandNodes; ++n) {
+        if (hand_node_is_end(n)) continue;
+        // The child along the segment: the next node of the finger, or for
+        // the hand the middle finger's base, for the elbow the hand.
+        int child = -1;
+        for (int c = n + 1; c < kHandNodes && child < 0; ++c)
+            if (parents[static_cast<std::size_t>(c)] == n) child = c;
+        if (n == 2) child = kNodes.node[2][0];
+        const bool thumb = hand_node_source(n) >= 0 && hand_node_source(n) / 4 == kThumb;
+        rest_[n] = rest_from(P(child) - P(n), thumb ? -60.0 : 0.0);
+    }
     std::uint64_t s = seed * 0x2545F4914F6CDD1Dull + 1;
     for (double& amp : amplitude_) amp = 0.9 + 0.15 * uniform(s);
     for (int n = 0; n < kHandNodes; ++n) {

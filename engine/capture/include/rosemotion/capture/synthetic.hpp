@@ -3,10 +3,11 @@
 // scripted motions, whose exact joint angles are known.
 //
 // The rest pose is the AnyBody hand model's neutral posture (assets/
-// anybody_neutral_horizontal.json) brought into Leap coordinates the way
-// docs/pipeline.md 3 does it (A_x = C_x Axes0_x^T, made orthonormal), with
-// bone lengths and finger bases measured on a real Leap recording
-// (pinch-57fps: index 71/42/23/17 mm...). A motion gives every joint j a
+// anybody_neutral_horizontal.json): the directions of forearm, hand and
+// every finger segment from its joint positions brought into Leap
+// coordinates as docs/pipeline.md 3 does (P = K r0), with bone lengths and
+// metacarpal-base positions measured on a real Leap recording (pinch-57fps:
+// index 71/42/23/17 mm...). A motion gives every joint j a
 // rotation L_j(t) relative to its parent; world orientations compose as
 // G_j = G_parent L_j (G_root = I) and the Leap basis is B_j = G_j Rest_j.
 // With the first frame at rest (every motion starts at zero), the
