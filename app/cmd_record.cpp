@@ -115,7 +115,9 @@ int run_record(const RecordArgs& a) {
         const double wall = std::chrono::duration<double>(now - t0).count();
         const double since = std::chrono::duration<double>(now - last_status).count();
         capture::CaptureStats s = cap.stats();
-        const double rate = since > 0 ? static_cast<double>(recorded - status_frames) / since : 0;
+        // The live line shows the recent rate, the final one the average.
+        const double rate = final ? (wall > 0 ? static_cast<double>(recorded) / wall : 0)
+                                  : since > 0 ? static_cast<double>(recorded - status_frames) / since : 0;
         char line[256];
         std::snprintf(line, sizeof line, "recording %s: %lld frames, %.1f fps, %lld dropped, %s, %.1f s",
                       a.out.c_str(), static_cast<long long>(recorded), rate, static_cast<long long>(s.frames_dropped),
