@@ -18,7 +18,7 @@ namespace rosemotion {
 namespace {
 
 volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+void on_stop_signal(int sig) { g_stop_signal = sig; }
 
 bool is_executable_file(const std::string& p) {
     struct stat st {};
