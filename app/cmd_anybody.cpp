@@ -136,16 +136,8 @@ int run_run(const RunArgs& a) {
     std::string files_said;
     if (!a.from.empty()) {
         auto mode = parse_reference_mode(a.reference);
-        InterpolationRequest q;
-        q.in = a.from;
-        q.reference = *mode;
-        q.reference_given = a.reference_given;
-        q.hand = a.hand == "left" ? HandType::Left : HandType::Right;
-        q.fps = a.fps;
-        q.first = first;
-        q.last = last;
-        q.range_text = a.range;
-        InterpolationSet set = make_interpolation_files(q);
+        InterpolationSet set = make_interpolation_files(
+            interpolation_request(a.from, *mode, a.reference_given, a.hand, a.fps, first, last, a.range));
         files = std::move(set.files);
         files_said = a.from + ": " + set.summary + ", " + set.reference + " reference";
     } else if (!a.files.empty()) {

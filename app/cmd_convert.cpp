@@ -145,16 +145,8 @@ int run_convert(ConvertArgs a) {
         return 2;
     }
     if (out_kind == Anybody) {
-        InterpolationRequest q;
-        q.in = a.in;
-        q.reference = *mode;
-        q.reference_given = a.reference_given;
-        q.hand = a.hand == "left" ? HandType::Left : HandType::Right;
-        q.fps = a.fps;
-        q.first = first;
-        q.last = last;
-        q.range_text = a.range;
-        InterpolationSet set = make_interpolation_files(q);
+        InterpolationSet set = make_interpolation_files(
+            interpolation_request(a.in, *mode, a.reference_given, a.hand, a.fps, first, last, a.range));
         if (!prepare_anybody_dir(a.out)) return 2;
         write_files_together(a.out, set.files);
         std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(),

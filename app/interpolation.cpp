@@ -34,6 +34,21 @@ std::vector<NamedText> format_or_input_error(const std::string& in, const JointA
 
 }  // namespace
 
+InterpolationRequest interpolation_request(const std::string& in, ReferenceMode reference, bool reference_given,
+                                           const std::string& hand, double fps, int first, int last,
+                                           const std::string& range_text) {
+    InterpolationRequest q;
+    q.in = in;
+    q.reference = reference;
+    q.reference_given = reference_given;
+    q.hand = hand == "left" ? HandType::Left : HandType::Right;
+    q.fps = fps;
+    q.first = first;
+    q.last = last;
+    q.range_text = range_text;
+    return q;
+}
+
 InterpolationSet make_interpolation_files(const InterpolationRequest& q) {
     LoadedInput in = load_input(q.in);
     InterpolationSet set;

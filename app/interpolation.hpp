@@ -21,6 +21,11 @@ struct InterpolationRequest {
     std::string range_text;         ///< as typed, for the header notes
 };
 
+/// The request from the command-line words both commands share.
+InterpolationRequest interpolation_request(const std::string& in, ReferenceMode reference, bool reference_given,
+                                           const std::string& hand, double fps, int first, int last,
+                                           const std::string& range_text);
+
 struct InterpolationSet {
     std::vector<NamedText> files;
     int frames = 0;

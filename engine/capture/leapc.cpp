@@ -123,22 +123,7 @@ struct Library {
 Vec3 vec(const leapc::Vector& v) { return {v.x, v.y, v.z}; }
 
 // LeapC rotations are proper; the legacy convention negates x for left hands.
-Mat3 basis(const leapc::Quaternion& q, bool left) {
-    double x = q.x, y = q.y, z = q.z, w = q.w;
-    double n = std::sqrt(x * x + y * y + z * z + w * w);
-    if (n > 0) {
-        x /= n;
-        y /= n;
-        z /= n;
-        w /= n;
-    } else {
-        w = 1;
-    }
-    Mat3 b = quat_to_basis(x, y, z, w);
-    if (left)
-        for (int r = 0; r < 3; ++r) b.m[r][0] = -b.m[r][0];
-    return b;
-}
+Mat3 basis(const leapc::Quaternion& q, bool left) { return quat_to_legacy_basis(q.x, q.y, q.z, q.w, left); }
 
 template <class H>
 Hand convert(const H& h) {

@@ -132,26 +132,18 @@ public:
     /// Float accessor of `components` per element (1, 3, 4 or 16), with
     /// min/max of the stored values.
     int add_float(const std::vector<float>& data, int type, int components, int target) {
-        const int view = add_view(data.data(), data.size() * sizeof(float), target);
-        tinygltf::Accessor a;
-        a.bufferView = view;
-        a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-        a.type = type;
-        a.count = data.size() / static_cast<std::size_t>(components);
-        a.minValues.assign(static_cast<std::size_t>(components), std::numeric_limits<double>::infinity());
-        a.maxValues.assign(static_cast<std::size_t>(components), -std::numeric_limits<double>::infinity());
-        for (std::size_t i = 0; i < data.size(); ++i) {
-            const std::size_t c = i % static_cast<std::size_t>(components);
-            a.minValues[c] = std::min(a.minValues[c], static_cast<double>(data[i]));
-            a.maxValues[c] = std::max(a.maxValues[c], static_cast<double>(data[i]));
-        }
-        model_.accessors.push_back(std::move(a));
-        return static_cast<int>(model_.accessors.size()) - 1;
+        return add_accessor(data, TINYGLTF_COMPONENT_TYPE_FLOAT, type, components, target);
     }
 
     /// Unsigned integer accessor (component type 5121, 5123 or 5125).
     template <class T>
     int add_uint(const std::vector<T>& data, int component_type, int type, int components, int target) {
+        return add_accessor(data, component_type, type, components, target);
+    }
+
+    /// An accessor over its own buffer view, min/max from the stored values.
+    template <class T>
+    int add_accessor(const std::vector<T>& data, int component_type, int type, int components, int target) {
         const int view = add_view(data.data(), data.size() * sizeof(T), target);
         tinygltf::Accessor a;
         a.bufferView = view;

@@ -25,6 +25,14 @@ Mat3 quat_to_basis(double x, double y, double z, double w) {
     return Mat3::from_columns(bx, by, bz);
 }
 
+Mat3 quat_to_legacy_basis(double x, double y, double z, double w, bool negate_x) {
+    const double n = std::sqrt(x * x + y * y + z * z + w * w);
+    Mat3 b = n > 0 ? quat_to_basis(x / n, y / n, z / n, w / n) : quat_to_basis(0, 0, 0, 1);
+    if (negate_x)
+        for (int r = 0; r < 3; ++r) b.m[r][0] = -b.m[r][0];
+    return b;
+}
+
 std::array<double, 4> rotation_to_quat(const Mat3& r) {
     // Shepperd: pivot on the largest of w, x, y, z to avoid cancellation.
     const double tr = r[0][0] + r[1][1] + r[2][2];

@@ -51,20 +51,7 @@ bool put_basis(float out[4], Mat3 b) {
     for (int i = 0; i < 4; ++i) out[i] = static_cast<float>(q[i]);
     return mirrored;
 }
-Mat3 get_basis(const float in[4], bool mirrored) {
-    double x = in[0], y = in[1], z = in[2], w = in[3];
-    double n = std::sqrt(x * x + y * y + z * z + w * w);
-    if (n > 0) {
-        x /= n;
-        y /= n;
-        z /= n;
-        w /= n;
-    }
-    Mat3 b = quat_to_basis(x, y, z, w);
-    if (mirrored)
-        for (int r = 0; r < 3; ++r) b.m[r][0] = -b.m[r][0];
-    return b;
-}
+Mat3 get_basis(const float in[4], bool mirrored) { return quat_to_legacy_basis(in[0], in[1], in[2], in[3], mirrored); }
 
 }  // namespace
 

@@ -89,6 +89,10 @@ Mat3 rot_axis_deg(int axis, double deg);
 
 /// Quaternion (Hamilton, w last as in LeapC) to a basis (columns = axes).
 Mat3 quat_to_basis(double x, double y, double z, double w);
+/// A stored quaternion (any length; zero = identity) to a basis in the legacy
+/// convention: normalised, then the x axis negated when `negate_x` (left
+/// hands, whose legacy bases are left-handed; leap.md 2.2).
+Mat3 quat_to_legacy_basis(double x, double y, double z, double w, bool negate_x);
 /// rotation_to_quat into an array, with the identity for a degenerate
 /// (zero) basis instead of NaNs (the take writer's packing).
 void basis_to_quat(const Mat3& basis, double q[4]);
