@@ -1,6 +1,7 @@
 // `rosemotion record` end to end: the synthetic ground truth through the
 // command line and the take file, replay equals the file, SIGINT stops with a
 // complete take, SIGKILL loses at most the last 100 ms, bad usage.
+#include "capture_support.hpp"
 #include "test_util.hpp"
 
 #include "rosemotion/capture/synthetic.hpp"
@@ -122,22 +123,7 @@ TEST_CASE("record: --duration is take time; a replay ends with its file and equa
     REQUIRE(r.exit_code == 0);
     CHECK(r.out.find("stopped: source ended") != std::string::npos);
     TakeFileContents c = read_take_file(dir + "/p.take");
-    Take file = at_take_precision(read_leap_recording(kPinch));
-    REQUIRE(c.take.frames.size() == file.frames.size());
-    for (std::size_t i = 0; i < file.frames.size(); ++i) {
-        const Frame& a = c.take.frames[i];
-        const Frame& b = file.frames[i];
-        REQUIRE(a.id == b.id);
-        REQUIRE(a.timestamp_us == b.timestamp_us);
-        REQUIRE(a.host_time_us > 0);
-        REQUIRE(a.hands.size() == b.hands.size());
-        for (std::size_t h = 0; h < a.hands.size(); ++h) {
-            TakeHandRecord x, y;
-            encode_hand(a.hands[h], x);
-            encode_hand(b.hands[h], y);
-            REQUIRE(std::memcmp(&x, &y, sizeof x) == 0);
-        }
-    }
+    testutil::require_same_records(c.take.frames, at_take_precision(read_leap_recording(kPinch)));
     // A take replays too, and so does a looped replay, with ids and
     // timestamps continuing.
     r = testutil::run({testutil::exe(), "record", "--source", "replay:" + dir + "/p.take", "--out", dir + "/l.take",

@@ -2,6 +2,7 @@
 // package under node (tests/js/leap_ws_server.mjs) streaming a corpus
 // recording the way the native service or Ultraleap's bridge does. The take
 // recorded from it must equal the recording read from the file.
+#include "capture_support.hpp"
 #include "test_util.hpp"
 
 #include "rosemotion/io_util.hpp"
@@ -93,22 +94,7 @@ void start_server(Server& s, const std::vector<std::string>& extra, const std::s
 }
 
 void check_equals_file(const Take& got) {
-    Take file = at_take_precision(read_leap_recording(kPinchJson));
-    REQUIRE(got.frames.size() == file.frames.size());
-    for (std::size_t i = 0; i < file.frames.size(); ++i) {
-        const Frame& a = got.frames[i];
-        const Frame& b = file.frames[i];
-        REQUIRE(a.id == b.id);
-        REQUIRE(a.timestamp_us == b.timestamp_us);
-        REQUIRE(a.host_time_us > 0);
-        REQUIRE(a.hands.size() == b.hands.size());
-        for (std::size_t h = 0; h < a.hands.size(); ++h) {
-            TakeHandRecord x, y;
-            encode_hand(a.hands[h], x);
-            encode_hand(b.hands[h], y);
-            REQUIRE(std::memcmp(&x, &y, sizeof x) == 0);
-        }
-    }
+    testutil::require_same_records(got.frames, at_take_precision(read_leap_recording(kPinchJson)));
 }
 
 bool has_event(const TakeFileContents& c, const std::string& part) {
