@@ -123,7 +123,8 @@ TEST_CASE("record: --duration is take time; a replay ends with its file and equa
     REQUIRE(r.exit_code == 0);
     CHECK(r.out.find("stopped: source ended") != std::string::npos);
     TakeFileContents c = read_take_file(dir + "/p.take");
-    testutil::require_same_records(c.take.frames, at_take_precision(read_leap_recording(kPinch)));
+    const Take file = at_take_precision(read_leap_recording(kPinch));
+    testutil::require_same_records(c.take.frames, file);
     // A take replays too, and so does a looped replay, with ids and
     // timestamps continuing.
     r = testutil::run({testutil::exe(), "record", "--source", "replay:" + dir + "/p.take", "--out", dir + "/l.take",
