@@ -416,13 +416,9 @@ Skeleton hand_rest_skeleton(const Motion& motion, const std::string& file, int f
             throw InputError(file, "a position-mode BVH without frames gives no bone lengths");
         forward_kinematics(motion, frame, poses);
     }
-    Skeleton sk;
-    sk.joints.resize(kHandNodes);
+    Skeleton sk = hand_skeleton_layout(side);
     for (int n = 0; n < kHandNodes; ++n) {
         Joint& j = sk.joints[static_cast<std::size_t>(n)];
-        j.name = names[static_cast<std::size_t>(n)];
-        j.parent = parents[static_cast<std::size_t>(n)];
-        j.end_site = hand_node_is_end(n);
         if (idx[n] < 0) continue;   // Leap_Root absent: at the origin
         const Joint& src = in.joints[static_cast<std::size_t>(idx[n])];
         if (!position_mode) {

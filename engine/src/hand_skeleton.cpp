@@ -103,6 +103,20 @@ const std::array<int, kHandNodes>& hand_node_parents() { return kParents; }
 bool hand_node_is_end(int node) { return kSources[static_cast<std::size_t>(node)] <= -100; }
 int hand_node_source(int node) { return kSources[static_cast<std::size_t>(node)]; }
 
+Skeleton hand_skeleton_layout(HandType side) {
+    const auto& names = hand_node_names(side);
+    const auto& parents = hand_node_parents();
+    Skeleton sk;
+    sk.joints.resize(kHandNodes);
+    for (int n = 0; n < kHandNodes; ++n) {
+        Joint& j = sk.joints[static_cast<std::size_t>(n)];
+        j.name = names[static_cast<std::size_t>(n)];
+        j.parent = parents[static_cast<std::size_t>(n)];
+        j.end_site = hand_node_is_end(n);
+    }
+    return sk;
+}
+
 const char* to_string(ReferenceMode m) {
     switch (m) {
         case ReferenceMode::FirstFrame: return "first-frame";

@@ -198,17 +198,11 @@ void solve_angles(const HandTrack& track, const std::array<Mat3, kHandNodes>& A,
 namespace {
 
 Skeleton hand_skeleton(const HandTrack& track, ReferenceMode mode) {
-    const auto& names = hand_node_names(track.side);
-    const auto& parents = hand_node_parents();
     const auto& pos = track.positions.front();
-    Skeleton sk;
-    sk.joints.resize(kHandNodes);
-    for (int n = 0; n < kHandNodes; ++n) {
+    Skeleton sk = hand_skeleton_layout(track.side);
+    for (int n = 1; n < kHandNodes; ++n) {
         Joint& j = sk.joints[static_cast<std::size_t>(n)];
-        j.name = names[static_cast<std::size_t>(n)];
-        j.parent = parents[static_cast<std::size_t>(n)];
-        j.end_site = hand_node_is_end(n);
-        j.offset = n == 0 ? Vec3{} : pos[n] - pos[j.parent];
+        j.offset = pos[n] - pos[j.parent];
     }
     if (mode != ReferenceMode::FirstFrame) {
         static const Mat3 K{{{0, 0, 1}, {0, 1, 0}, {-1, 0, 0}}};

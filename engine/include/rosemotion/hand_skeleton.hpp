@@ -20,6 +20,8 @@ const std::array<std::string, kHandNodes>& hand_node_names(HandType side);
 const std::array<int, kHandNodes>& hand_node_parents();
 /// True for the five _Nub end sites.
 bool hand_node_is_end(int node);
+/// The 27 nodes as a Skeleton (names, parents, end sites), offsets zero.
+Skeleton hand_skeleton_layout(HandType side);
 /// Where a node's basis and bone come from: -1 root, -2 arm, -3 palm,
 /// else finger*4 + bone.
 int hand_node_source(int node);
