@@ -7,9 +7,9 @@
 
 #include "capture/capture.hpp"
 #include "capture/leapc.hpp"
-#include "solve/solver.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "formats/take/take_file.hpp"
+#include "solve/solver.hpp"
 
 #include <doctest/doctest.h>
 
@@ -162,8 +162,8 @@ TEST_CASE("leapc: left and right hands through LeapC's proper rotations, via ros
                             dir + "/two.take", "--as-fast-as-possible", "--quiet"});
     REQUIRE(r.exit_code == 0);
     Env env(dir + "/two.take");
-    r = testutil::run({testutil::exe(), "record", "--source", "leapc", "--leapc-library", stub_dir(5), "--frames", "200",
-                       "--out", dir + "/l.take"});
+    r = testutil::run({testutil::exe(), "record", "--source", "leapc", "--leapc-library", stub_dir(5), "--frames",
+                       "200", "--out", dir + "/l.take"});
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     TakeFileContents got = read_take_file(dir + "/l.take");

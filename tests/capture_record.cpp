@@ -5,22 +5,22 @@
 #include "test_util.hpp"
 
 #include "capture/synthetic.hpp"
-#include "solve/solver.hpp"
-#include "util/io_util.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "formats/take/take_file.hpp"
+#include "solve/solver.hpp"
+#include "util/io_util.hpp"
 
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <thread>
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace rosemotion;
 namespace fs = std::filesystem;
@@ -36,8 +36,7 @@ bool wait_for_frames(const std::string& path, std::size_t frames) {
         if (fs::exists(path, ec) && fs::file_size(path, ec) > 64) {
             try {
                 if (read_take_file(path).take.frames.size() >= frames) return true;
-            } catch (const std::exception&) {
-            }
+            } catch (const std::exception&) {}
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
@@ -93,8 +92,8 @@ TEST_CASE("record: --duration is take time, a replay ends with its file and equa
     CHECK(d.end->stop_reason == "duration reached");
     CHECK(d.take.frames[0].hands.size() == 2);  // --hand both: two synthetic hands
 
-    r = testutil::run({testutil::exe(), "record", "--source", "replay:" + kPinch, "--out", dir + "/p.take",
-                       "--as-fast-as-possible"});
+    r = testutil::run(
+        {testutil::exe(), "record", "--source", "replay:" + kPinch, "--out", dir + "/p.take", "--as-fast-as-possible"});
     REQUIRE(r.exit_code == 0);
     CHECK(r.out.find("stopped: source ended") != std::string::npos);
     TakeFileContents c = read_take_file(dir + "/p.take");
@@ -141,8 +140,9 @@ TEST_CASE("record: a paced replay never runs ahead of its timestamps") {
 TEST_CASE("record: SIGINT stops cleanly with a complete take") {
     std::string dir = testutil::scratch_dir("record-sigint");
     const std::string take_path = dir + "/i.take";
-    pid_t pid = testutil::spawn({testutil::exe(), "record", "--source", "synthetic:taps", "--rate", "500", "--out", take_path},
-                      dir + "/out", dir + "/err");
+    pid_t pid =
+        testutil::spawn({testutil::exe(), "record", "--source", "synthetic:taps", "--rate", "500", "--out", take_path},
+                        dir + "/out", dir + "/err");
     REQUIRE(wait_for_frames(take_path, 100));
     kill(pid, SIGINT);
     CHECK(testutil::wait_exit(pid) == 0);
@@ -163,8 +163,9 @@ TEST_CASE("record: SIGINT stops cleanly with a complete take") {
 TEST_CASE("record: kill -9 loses at most the last 100 ms") {
     std::string dir = testutil::scratch_dir("record-kill");
     const std::string take_path = dir + "/k.take";
-    pid_t pid = testutil::spawn({testutil::exe(), "record", "--source", "synthetic", "--rate", "1000", "--out", take_path},
-                      dir + "/out", dir + "/err");
+    pid_t pid =
+        testutil::spawn({testutil::exe(), "record", "--source", "synthetic", "--rate", "1000", "--out", take_path},
+                        dir + "/out", dir + "/err");
     REQUIRE(wait_for_frames(take_path, 600));
     std::this_thread::sleep_for(std::chrono::milliseconds(137));  // somewhere between two flushes
     const std::int64_t killed_at = unix_time_us();
@@ -175,7 +176,8 @@ TEST_CASE("record: kill -9 loses at most the last 100 ms") {
     CHECK(c.take.info.warnings.front().find("interrupted take") == 0);
     REQUIRE(c.take.frames.size() >= 600);
     // Every frame before the tail is there, in order...
-    for (std::size_t i = 0; i < c.take.frames.size(); ++i) REQUIRE(c.take.frames[i].id == static_cast<std::int64_t>(i) + 1);
+    for (std::size_t i = 0; i < c.take.frames.size(); ++i)
+        REQUIRE(c.take.frames[i].id == static_cast<std::int64_t>(i) + 1);
     // ...and the newest recovered frame arrived at most 100 ms before the kill.
     const std::int64_t lost_us = killed_at - c.take.frames.back().host_time_us;
     MESSAGE("kill -9: recovered " << c.take.frames.size() << " frames; newest is " << lost_us / 1000.0

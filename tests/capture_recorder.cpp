@@ -50,8 +50,7 @@ struct ReaderResult {
 };
 
 // One reader: latest frame, statistics and events as fast as it can until `done`.
-void reader(const Recorder& rec, const Expected& ex, double rate_hz, const std::atomic<bool>& done,
-            ReaderResult& out) {
+void reader(const Recorder& rec, const Expected& ex, double rate_hz, const std::atomic<bool>& done, ReaderResult& out) {
     CaptureRecord r;
     std::int64_t last_id = 0, last_from_source = 0, last_recorded = 0;
     std::uint64_t cursor = 0, last_seq = 0;
@@ -108,7 +107,7 @@ void stress(double rate_hz, int readers, int takes) {
     const Expected ex(o);
     RecorderOptions ro;
     ro.hand = HandChoice::Right;
-    ro.ring_capacity = 1 << 15;   // 3 s at 10 kHz: only a stalled machine could drop
+    ro.ring_capacity = 1 << 15;  // 3 s at 10 kHz: only a stalled machine could drop
     Recorder rec(std::make_unique<SyntheticSource>(o), ro);
     std::atomic<bool> done{false};
     std::vector<ReaderResult> results(static_cast<std::size_t>(readers));
@@ -122,7 +121,7 @@ void stress(double rate_hz, int readers, int takes) {
     std::vector<std::string> paths;
     std::vector<std::uint64_t> numbers;
     for (int k = 0; k < takes; ++k) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(150));   // live view only
+        std::this_thread::sleep_for(std::chrono::milliseconds(150));  // live view only
         RecordingRequest rq;
         rq.path = dir + "/take" + std::to_string(k) + ".take";
         fs::remove(rq.path);
@@ -153,10 +152,10 @@ void stress(double rate_hz, int readers, int takes) {
     CHECK(st.capture.frames_dropped == 0);
     CHECK(st.capture.frames_from_source == st.capture.frames_queued);
     CHECK(st.frames_drained == st.capture.frames_queued);
-    MESSAGE(rate_hz << " Hz, " << readers << " readers: " << st.capture.frames_from_source << " frames from the source, "
-                    << st.frames_recorded << " recorded in " << takes << " takes, capture work p99 "
-                    << rec.capture_work().percentile_ns(0.99) * 1e-3 << " us, ring latency p99 "
-                    << rec.ring_latency().percentile_ns(0.99) * 1e-6 << " ms");
+    MESSAGE(rate_hz << " Hz, " << readers << " readers: " << st.capture.frames_from_source
+                    << " frames from the source, " << st.frames_recorded << " recorded in " << takes
+                    << " takes, capture work p99 " << rec.capture_work().percentile_ns(0.99) * 1e-3
+                    << " us, ring latency p99 " << rec.ring_latency().percentile_ns(0.99) * 1e-6 << " ms");
     for (int i = 0; i < readers; ++i) {
         const ReaderResult& r = results[static_cast<std::size_t>(i)];
         CAPTURE(i);
@@ -196,7 +195,7 @@ void stress(double rate_hz, int readers, int takes) {
         // 250 ms of frames (fewer when the machine cannot synthesise 10 kHz, e.g. under ThreadSanitizer).
         CHECK(s.frames_recorded >= 10);
         REQUIRE(!c.take.frames.empty());
-        CHECK(c.take.frames.front().id > previous_last);   // takes do not overlap
+        CHECK(c.take.frames.front().id > previous_last);  // takes do not overlap
         CHECK(s.frames_from_source == c.take.frames.back().id - c.take.frames.front().id + 1);
         for (std::size_t i = 0; i < c.take.frames.size(); ++i) {
             const Frame& f = c.take.frames[i];
@@ -279,11 +278,11 @@ TEST_CASE("recorder: the take starts at the first frame when asked before start(
         CHECK_FALSE(fs::exists(dir + "/c.take"));
         const auto sums = rec.recordings();
         REQUIRE(sums.size() == 2);
-        CHECK(sums[0].number == m);   // refused first
+        CHECK(sums[0].number == m);  // refused first
         const RecordingSummary& s = sums[1];
         CHECK(s.number == first);
         CHECK(s.stop_reason == "duration reached");
-        CHECK(s.frames_recorded == 181);   // 0 .. 1.5 s at 120 Hz
+        CHECK(s.frames_recorded == 181);  // 0 .. 1.5 s at 120 Hz
         CHECK(read_take_file(dir + "/b.take").end->frames_recorded == 181);
     }
     {

@@ -1,8 +1,8 @@
 // Shared checks of the capture tests.
 #pragma once
 
-#include "model/hand.hpp"
 #include "formats/take/take_file.hpp"
+#include "model/hand.hpp"
 
 #include <doctest/doctest.h>
 

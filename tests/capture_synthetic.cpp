@@ -8,10 +8,10 @@
 
 #include "capture/capture.hpp"
 #include "capture/recorder.hpp"
-#include "util/error.hpp"
 #include "capture/synthetic.hpp"
-#include "solve/solver.hpp"
 #include "formats/take/take_file.hpp"
+#include "solve/solver.hpp"
+#include "util/error.hpp"
 
 #include <doctest/doctest.h>
 
@@ -45,7 +45,8 @@ std::pair<double, double> truth_error(const Take& take, const SyntheticHand& han
     REQUIRE(r.frames() == static_cast<int>(take.frames.size()));
     double worst = 0, biggest = 0;
     for (int f = 0; f < r.frames(); ++f) {
-        NodeAngles truth = hand.angles(static_cast<double>(take.frames[static_cast<std::size_t>(f)].timestamp_us) * 1e-6);
+        NodeAngles truth =
+            hand.angles(static_cast<double>(take.frames[static_cast<std::size_t>(f)].timestamp_us) * 1e-6);
         for (int n = 0; n < kHandNodes; ++n) {
             const double* a = r.angles(f, n);
             for (int k = 0; k < 3; ++k) {
@@ -60,9 +61,9 @@ std::pair<double, double> truth_error(const Take& take, const SyntheticHand& han
 }  // namespace
 
 TEST_CASE("synthetic: the solver recovers the known joint angles to 0.01 deg") {
-    for (SyntheticMotion m : {SyntheticMotion::Mix, SyntheticMotion::OpenToFist, SyntheticMotion::FingerTaps,
-                              SyntheticMotion::WristFlexion, SyntheticMotion::Pronation,
-                              SyntheticMotion::ThumbOpposition}) {
+    for (SyntheticMotion m :
+         {SyntheticMotion::Mix, SyntheticMotion::OpenToFist, SyntheticMotion::FingerTaps, SyntheticMotion::WristFlexion,
+          SyntheticMotion::Pronation, SyntheticMotion::ThumbOpposition}) {
         for (HandType side : {HandType::Right, HandType::Left}) {
             const std::string what = std::string(to_string(m)) + " " + to_string(side);
             CAPTURE(what);
@@ -82,8 +83,8 @@ TEST_CASE("synthetic: the solver recovers the known joint angles to 0.01 deg") {
             // below 0.01 deg.
             auto [stored, biggest2] = truth_error(at_take_precision(take), hand, side);
             CHECK(stored < 0.01);
-            MESSAGE(what << ": largest |angle| " << biggest << " deg, error "
-                                 << exact << " deg in memory, " << stored << " deg through a take");
+            MESSAGE(what << ": largest |angle| " << biggest << " deg, error " << exact << " deg in memory, " << stored
+                         << " deg through a take");
         }
     }
 }
@@ -148,9 +149,10 @@ TEST_CASE("synthetic: deterministic for a seed, different across seeds") {
     REQUIRE(a.frames.size() == 300);
     bool all_same = true, any_diff = false;
     for (std::size_t i = 0; i < a.frames.size(); ++i) {
-        all_same = all_same && a.frames[i].hands[0].digits[2].bones[3].next_joint ==
-                                   b.frames[i].hands[0].digits[2].bones[3].next_joint &&
-                   a.frames[i].timestamp_us == b.frames[i].timestamp_us;
+        all_same =
+            all_same &&
+            a.frames[i].hands[0].digits[2].bones[3].next_joint == b.frames[i].hands[0].digits[2].bones[3].next_joint &&
+            a.frames[i].timestamp_us == b.frames[i].timestamp_us;
         any_diff = any_diff || !(a.frames[i].hands[0].digits[2].bones[3].next_joint ==
                                  c.frames[i].hands[0].digits[2].bones[3].next_joint);
     }

@@ -5,17 +5,13 @@
 #include "capture_support.hpp"
 #include "test_util.hpp"
 
-#include "util/io_util.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "formats/take/take_file.hpp"
+#include "util/io_util.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
-#include <csignal>
-#include <cstring>
-#include <filesystem>
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -23,6 +19,10 @@
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
 
 using namespace rosemotion;
 namespace fs = std::filesystem;
@@ -48,8 +48,7 @@ struct Server {
     // client disconnects after the last frame).
     int wait() {
         int st = 0;
-        while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-        }
+        while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
         pid = -1;
         return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
     }
@@ -128,7 +127,8 @@ TEST_CASE("ws: bridge quirks, a service restart and a v5-only service") {
         Server s;
         start_server(s, {"--mode", "bridge", "--drop-after", "50"}, dir);
         const std::string url = "ws://127.0.0.1:" + std::to_string(s.port) + "/v6.json";
-        auto r = testutil::run({testutil::exe(), "record", "--source", url, "--out", dir + "/b.take", "--frames", "133"});
+        auto r =
+            testutil::run({testutil::exe(), "record", "--source", url, "--out", dir + "/b.take", "--frames", "133"});
         INFO(r.err);
         REQUIRE(r.exit_code == 0);
         CHECK(s.wait() == 0);
@@ -145,7 +145,8 @@ TEST_CASE("ws: bridge quirks, a service restart and a v5-only service") {
         Server s;
         start_server(s, {"--mode", "native", "--refuse-v6"}, dir);
         const std::string url = "ws://127.0.0.1:" + std::to_string(s.port);
-        auto r = testutil::run({testutil::exe(), "record", "--source", url, "--out", dir + "/v5.take", "--frames", "133"});
+        auto r =
+            testutil::run({testutil::exe(), "record", "--source", url, "--out", dir + "/v5.take", "--frames", "133"});
         INFO(r.err);
         REQUIRE(r.exit_code == 0);
         TakeFileContents c = read_take_file(dir + "/v5.take");

@@ -269,7 +269,8 @@ TEST_CASE("edit history: bounded by its byte budget, oldest dropped into the bas
         clock.t += 10;
         int a = std::uniform_int_distribution<int>(0, s.clip().frames() - 3)(rng);
         s.cut(a, a);
-        if (i % 3 == 0) s.add_marker(std::uniform_int_distribution<int>(0, s.clip().frames() - 1)(rng), "m" + std::to_string(i));
+        if (i % 3 == 0)
+            s.add_marker(std::uniform_int_distribution<int>(0, s.clip().frames() - 1)(rng), "m" + std::to_string(i));
     }
     CHECK(s.history().bytes() <= budget);
     CHECK(s.history().dropped() > 0);

@@ -61,9 +61,10 @@ TEST_CASE("fidelity: --range and in/out keep the first accepted frame as the ref
             std::vector<int> tail(all.begin() + first_in, all.end());
             const SolveResult alone = solve(*cache, tail, o);
             const double moved = worst_slice_difference(whole, alone, 39);
-            std::printf("%s, %s: --range 40:60 vs frames 40..60 of the whole solve: %.3g deg; in/out: %.3g deg; "
-                        "a solve that starts at frame 40 differs by %.3f deg\n",
-                        file.substr(file.rfind('/') + 1).c_str(), to_string(mode), d, d2, moved);
+            std::printf(
+                "%s, %s: --range 40:60 vs frames 40..60 of the whole solve: %.3g deg; in/out: %.3g deg; "
+                "a solve that starts at frame 40 differs by %.3f deg\n",
+                file.substr(file.rfind('/') + 1).c_str(), to_string(mode), d, d2, moved);
             if (mode == ReferenceMode::FirstFrame) CHECK(moved > 1.0);
         }
     }
@@ -96,11 +97,15 @@ TEST_CASE("fidelity: an arm-less frame after frames with arm data keeps the last
         const bool arm =
             take.frames[static_cast<std::size_t>(r.track.source_frames[static_cast<std::size_t>(f)])].hands[0].has_arm;
         // The forearm of the last frame with arm data, kept from each later wrist.
-        if (arm) forearm = norm(p[1] - p[2]);
-        else worst_length = std::max(worst_length, std::fabs(norm(p[1] - p[2]) - forearm));
+        if (arm)
+            forearm = norm(p[1] - p[2]);
+        else
+            worst_length = std::max(worst_length, std::fabs(norm(p[1] - p[2]) - forearm));
     }
-    std::printf("arm data in frames 1-50 only (%d later frames checked): elbow at least %.1f mm from the origin, forearm length kept to %.2g mm\n",
-                dropped, nearest_origin, worst_length);
+    std::printf(
+        "arm data in frames 1-50 only (%d later frames checked): elbow at least %.1f mm from the origin, forearm "
+        "length kept to %.2g mm\n",
+        dropped, nearest_origin, worst_length);
     CHECK(nearest_origin > 100.0);
     CHECK(worst_length < 1e-9);
     CHECK(forearm > 100.0);

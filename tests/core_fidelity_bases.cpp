@@ -35,7 +35,7 @@ double direction_angle_deg(Vec3 a, Vec3 b) {
 
 struct JumpCount {
     int jumps = 0, pairs = 0;
-    double worst_quiet = 0;   ///< largest rotation change where everything involved moved < 5 deg
+    double worst_quiet = 0;  ///< largest rotation change where everything involved moved < 5 deg
     std::string worst_at;
 };
 
@@ -61,7 +61,8 @@ JumpCount count_jumps(const SolveResult& r) {
             if (moved >= 5) continue;
             if (change > c.worst_quiet) {
                 c.worst_quiet = change;
-                c.worst_at = "frame " + std::to_string(f + 1) + " " + r.skeleton.joints[static_cast<std::size_t>(n)].name;
+                c.worst_at =
+                    "frame " + std::to_string(f + 1) + " " + r.skeleton.joints[static_cast<std::size_t>(n)].name;
             }
             if (change > 20) ++c.jumps;
         }
@@ -84,9 +85,10 @@ TEST_CASE("fidelity bases: no flips on the corpus recordings without bases") {
             SolveOptions o;
             o.hand = side;
             const JumpCount c = count_jumps(solve(take, o));
-            std::printf("%s %s hand: %d jumps > 20 deg with bones and palm moving < 5 deg (%d joint-frame pairs; "
-                        "largest such change %.2f deg at %s)\n",
-                        name, to_string(side), c.jumps, c.pairs, c.worst_quiet, c.worst_at.c_str());
+            std::printf(
+                "%s %s hand: %d jumps > 20 deg with bones and palm moving < 5 deg (%d joint-frame pairs; "
+                "largest such change %.2f deg at %s)\n",
+                name, to_string(side), c.jumps, c.pairs, c.worst_quiet, c.worst_at.c_str());
             CHECK_MESSAGE(c.jumps == 0, name << " " << to_string(side));
             total += c.jumps;
         }
@@ -108,13 +110,15 @@ TEST_CASE("fidelity bases: pinch-57fps with its bases stripped still agrees with
         double worst = 0;
         std::size_t worst_i = 0;
         for (std::size_t i = 0; i < a.angles_deg.size(); ++i)
-            if (std::fabs(a.angles_deg[i] - b.angles_deg[i]) > worst) worst = std::fabs(a.angles_deg[i] - b.angles_deg[i]), worst_i = i;
+            if (std::fabs(a.angles_deg[i] - b.angles_deg[i]) > worst)
+                worst = std::fabs(a.angles_deg[i] - b.angles_deg[i]), worst_i = i;
         const std::string worst_at = "frame " + std::to_string(worst_i / (kHandNodes * 3) + 1) + " " +
                                      a.skeleton.joints[worst_i / 3 % kHandNodes].name;
         const JumpCount c = count_jumps(b);
-        std::printf("pinch-57fps, bases stripped and rebuilt, %s reference: worst difference from the golden angles "
-                    "%.4f deg (%s); %d jumps\n",
-                    to_string(mode), worst, worst_at.c_str(), c.jumps);
+        std::printf(
+            "pinch-57fps, bases stripped and rebuilt, %s reference: worst difference from the golden angles "
+            "%.4f deg (%s); %d jumps\n",
+            to_string(mode), worst, worst_at.c_str(), c.jumps);
         // The tolerance is the first-frame one (issue 13); the AnyBody
         // reference compares absolute bone orientations, where the roll the
         // positions cannot show stays visible (printed for information).
@@ -147,7 +151,8 @@ TEST_CASE("fidelity bases: frame-by-frame parsing (live) rebuilds the same bases
             bool eq = true;
             for (int n = 0; n < kHandNodes; ++n)
                 for (int i = 0; i < 3; ++i)
-                    for (int k = 0; k < 3; ++k) eq = eq && live->bases(side, r)[n][i][k] == whole->bases(side, r)[n][i][k];
+                    for (int k = 0; k < 3; ++k)
+                        eq = eq && live->bases(side, r)[n][i][k] == whole->bases(side, r)[n][i][k];
             same += eq;
             ++rows;
         }

@@ -73,7 +73,8 @@ TEST_CASE("fidelity geometry: position-mode FK is the tracked hand for both hand
     // The tables: the left hand's angles are the right hand's (mirrored convention).
     REQUIRE(rl.angles_deg.size() == rr.angles_deg.size());
     double table = 0;
-    for (std::size_t i = 0; i < rr.angles_deg.size(); ++i) table = std::max(table, std::fabs(rl.angles_deg[i] - rr.angles_deg[i]));
+    for (std::size_t i = 0; i < rr.angles_deg.size(); ++i)
+        table = std::max(table, std::fabs(rl.angles_deg[i] - rr.angles_deg[i]));
     CHECK(table < 1e-9);
     for (const SolveResult* r : {&rr, &rl}) {
         const char* side = to_string(r->track.side);
@@ -92,8 +93,10 @@ TEST_CASE("fidelity geometry: position-mode FK is the tracked hand for both hand
                 vs_mirror = std::max(vs_mirror, norm(fk - mirror_x(P[static_cast<std::size_t>(n)])));
             }
         }
-        std::printf("%s hand, position mode: FK of the file vs every tracked joint, worst %.2g mm (vs the mirror "
-                    "image: %.0f mm)\n", side, worst, vs_mirror);
+        std::printf(
+            "%s hand, position mode: FK of the file vs every tracked joint, worst %.2g mm (vs the mirror "
+            "image: %.0f mm)\n",
+            side, worst, vs_mirror);
         CHECK(worst < 1e-4);
         // The table read back from the file: the solve's angles (6 decimals).
         const JointAngles back = angles_of(pm);
@@ -103,9 +106,15 @@ TEST_CASE("fidelity geometry: position-mode FK is the tracked hand for both hand
             for (int n = 0; n < kHandNodes; ++n)
                 for (int k = 0; k < 3; ++k) {
                     const double a = back.deg[(static_cast<std::size_t>(f) * back.joints.size() +
-                                               static_cast<std::size_t>(pj[static_cast<std::size_t>(n)])) * 3 + static_cast<std::size_t>(k)];
-                    worst_angle = std::max(worst_angle, std::fabs(a - solved.deg[(static_cast<std::size_t>(f) * kHandNodes +
-                                                                                   static_cast<std::size_t>(n)) * 3 + static_cast<std::size_t>(k)]));
+                                               static_cast<std::size_t>(pj[static_cast<std::size_t>(n)])) *
+                                                  3 +
+                                              static_cast<std::size_t>(k)];
+                    worst_angle = std::max(
+                        worst_angle,
+                        std::fabs(
+                            a -
+                            solved.deg[(static_cast<std::size_t>(f) * kHandNodes + static_cast<std::size_t>(n)) * 3 +
+                                       static_cast<std::size_t>(k)]));
                 }
         std::printf("%s hand: angles read back from the BVH vs the solve's table, worst %.2g deg\n", side, worst_angle);
         CHECK(worst_angle < 1e-6);
@@ -141,20 +150,25 @@ TEST_CASE("fidelity geometry: rotation mode moves with the arm, FK differs only 
                     // |offset in the parent's frame now - rest offset|.
                     std::array<double, kHandNodes> bound{};
                     for (int n = 3; n < kHandNodes; ++n) {
-                        const Joint& pjn = pm.skeleton.joints[static_cast<std::size_t>(pj[static_cast<std::size_t>(n)])];
+                        const Joint& pjn =
+                            pm.skeleton.joints[static_cast<std::size_t>(pj[static_cast<std::size_t>(n)])];
                         const double* v = pm.frame(f) + pjn.first_channel;
                         const Vec3 now{v[0], v[1], v[2]};
-                        const Vec3 rest = rm.skeleton.joints[static_cast<std::size_t>(rj[static_cast<std::size_t>(n)])].offset;
+                        const Vec3 rest =
+                            rm.skeleton.joints[static_cast<std::size_t>(rj[static_cast<std::size_t>(n)])].offset;
                         const int p = parents[static_cast<std::size_t>(n)];
-                        bound[static_cast<std::size_t>(n)] = (p >= 3 ? bound[static_cast<std::size_t>(p)] : 0.0) + norm(now - rest);
-                        const double e = norm(pose[static_cast<std::size_t>(rj[static_cast<std::size_t>(n)])].position - P[static_cast<std::size_t>(n)]);
+                        bound[static_cast<std::size_t>(n)] =
+                            (p >= 3 ? bound[static_cast<std::size_t>(p)] : 0.0) + norm(now - rest);
+                        const double e = norm(pose[static_cast<std::size_t>(rj[static_cast<std::size_t>(n)])].position -
+                                              P[static_cast<std::size_t>(n)]);
                         worst = std::max(worst, e);
                         excess = std::max(excess, e - bound[static_cast<std::size_t>(n)]);
                     }
                 }
-                std::printf("%s %s hand, rotation mode: the wrist moves up to %.1f mm, the root up to %.1f mm; wrist "
-                            "vs tracked %.2g mm; joints off by up to %.3f mm, beyond their offsets' change by %.2g mm\n",
-                            name, to_string(side), moved, span, wrist, worst, excess);
+                std::printf(
+                    "%s %s hand, rotation mode: the wrist moves up to %.1f mm, the root up to %.1f mm; wrist "
+                    "vs tracked %.2g mm; joints off by up to %.3f mm, beyond their offsets' change by %.2g mm\n",
+                    name, to_string(side), moved, span, wrist, worst, excess);
                 CHECK(wrist < 1e-4);
                 CHECK(excess < 1e-4);
                 CHECK(moved > 5.0);

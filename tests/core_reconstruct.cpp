@@ -21,8 +21,8 @@ namespace {
 // One hand of the recording: joint positions only (what reconstruction gets)
 // plus the true bone bases from the file.
 struct TrueHand {
-    Hand hand;          // bases left at their defaults
-    Mat3 truth[5][4];   // legacy convention, as recorded
+    Hand hand;         // bases left at their defaults
+    Mat3 truth[5][4];  // legacy convention, as recorded
 };
 
 Vec3 vec(const json& a) { return {a.at(0).get<double>(), a.at(1).get<double>(), a.at(2).get<double>()}; }
@@ -74,8 +74,8 @@ std::vector<TrueHand> load_pinch() {
         for (const json& h : fr.at(static_cast<std::size_t>(hands_at))) {
             TrueHand th;
             th.hand.id = h.at(static_cast<std::size_t>(h_id)).get<std::int64_t>();
-            th.hand.type = h.at(static_cast<std::size_t>(h_type)).get<std::string>() == "left" ? HandType::Left
-                                                                                               : HandType::Right;
+            th.hand.type =
+                h.at(static_cast<std::size_t>(h_type)).get<std::string>() == "left" ? HandType::Left : HandType::Right;
             th.hand.palm.direction = vec(h.at(static_cast<std::size_t>(h_dir)));
             th.hand.palm.normal = vec(h.at(static_cast<std::size_t>(h_normal)));
             th.hand.palm.position = vec(h.at(static_cast<std::size_t>(h_pos)));
@@ -107,9 +107,7 @@ const std::vector<TrueHand>& pinch() {
     return hands;
 }
 
-double angle_deg(Vec3 a, Vec3 b) {
-    return std::atan2(norm(cross(a, b)), dot(a, b)) * kRadToDeg;
-}
+double angle_deg(Vec3 a, Vec3 b) { return std::atan2(norm(cross(a, b)), dot(a, b)) * kRadToDeg; }
 
 // Whether the hinge axis of a finger is observable: the proximal and
 // intermediate (or intermediate and distal) bones bent by 10 degrees or more.
@@ -207,10 +205,10 @@ TEST_CASE("reconstruct: hinge-axis bases match the true v2 bases of pinch-57fps"
             bent_x.max(), " deg");
     MESSAGE("x error, straight fingers (", straight_x.v.size(), "): median ", straight_x.median(), " deg, 90% ",
             straight_x.pct(0.9), " deg, max ", straight_x.max(), " deg");
-    MESSAGE("x error, all prox/int/dist (", all_x.v.size(), "): median ", all_x.median(), " deg, 90% ",
-            all_x.pct(0.9), " deg, max ", all_x.max(), " deg");
-    MESSAGE("x error, metacarpals by palm-x projection (", meta_x.v.size(), "): median ", meta_x.median(),
-            " deg, 90% ", meta_x.pct(0.9), " deg, max ", meta_x.max(), " deg");
+    MESSAGE("x error, all prox/int/dist (", all_x.v.size(), "): median ", all_x.median(), " deg, 90% ", all_x.pct(0.9),
+            " deg, max ", all_x.max(), " deg");
+    MESSAGE("x error, metacarpals by palm-x projection (", meta_x.v.size(), "): median ", meta_x.median(), " deg, 90% ",
+            meta_x.pct(0.9), " deg, max ", meta_x.max(), " deg");
     MESSAGE("z error (", z_err.v.size(), " bones): median ", z_err.median(), " deg, max ", z_err.max(), " deg");
     CHECK(thumb_meta_checked == static_cast<int>(hands.size()));
     CHECK(bent_x.v.size() > 1000);
@@ -278,7 +276,7 @@ TEST_CASE("reconstruct: a mirrored (left) hand gets the legacy left convention")
 TEST_CASE("reconstruct: palm_basis uses the raw normal and direction") {
     Hand h;
     h.type = HandType::Right;
-    h.palm.normal = {0, -2, 0};     // deliberately not unit length
+    h.palm.normal = {0, -2, 0};  // deliberately not unit length
     h.palm.direction = {0, 0, -1};
     Mat3 b = palm_basis(h);
     CHECK(b.col(0) == cross(h.palm.normal, h.palm.direction));
@@ -305,7 +303,7 @@ TEST_CASE("reconstruct: degenerate fingers give finite orthonormal bases") {
     }
     h.digits[0].bones[0].next_joint = h.digits[0].bones[0].prev_joint;  // thumb metacarpal zero-length
     h.digits[1].bones[2].next_joint = h.digits[1].bones[2].prev_joint;  // zero-length intermediate
-    h.digits[2].bones[0].next_joint = {40 + 30, 0, 0};                   // metacarpal along the palm x
+    h.digits[2].bones[0].next_joint = {40 + 30, 0, 0};                  // metacarpal along the palm x
     reconstruct_bone_bases(h);
     for (int f = 0; f < 5; ++f)
         for (int b = 0; b < 4; ++b) {

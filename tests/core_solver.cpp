@@ -1,11 +1,11 @@
 // The angle solver against the golden angles of the published method.
 #include "test_util.hpp"
 
-#include "solve/angles.hpp"
 #include "formats/csv/angles_csv.hpp"
+#include "formats/leap/leap_recording.hpp"
+#include "solve/angles.hpp"
 #include "solve/solver.hpp"
 #include "util/io_util.hpp"
-#include "formats/leap/leap_recording.hpp"
 
 #include <doctest/doctest.h>
 

@@ -2,12 +2,12 @@
 // (to its documented precision), a cache pushed frame by frame equals the
 // batch cache bit for bit, and a solve over a list of source frames equals
 // the solve of the take cut to those frames.
-#include "test_util.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "formats/take/take_file.hpp"
 #include "model/frame_store.hpp"
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
+#include "test_util.hpp"
 #include "util/error.hpp"
 
 #include <doctest/doctest.h>
@@ -212,7 +212,8 @@ TEST_CASE("solver: the streamed motion (header and rows) is to_motion's, both ch
         for (int first = 0; first < whole.frames; first += 10) {
             const int n = std::min(10, whole.frames - first);
             motion_rows(r, channels, header, first, n, rows.data());
-            CHECK(same_bits(rows.data(), whole.values.data() + static_cast<std::size_t>(first) * nch, n * nch * sizeof(double)));
+            CHECK(same_bits(rows.data(), whole.values.data() + static_cast<std::size_t>(first) * nch,
+                            n * nch * sizeof(double)));
         }
     }
 }

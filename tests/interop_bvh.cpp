@@ -16,9 +16,9 @@
 
 #include "formats/bvh/bvh_reader.hpp"
 #include "formats/bvh/bvh_writer.hpp"
-#include "solve/solver.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "model/motion.hpp"
+#include "solve/solver.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -35,11 +35,11 @@
 #include <vector>
 
 #ifdef ROSEMOTION_HAVE_ASSIMP
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/LogStream.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #endif
 
 using namespace rosemotion;
@@ -61,11 +61,11 @@ std::string fmt(Vec3 v) { return "(" + fmt(v.x, 9) + ", " + fmt(v.y, 9) + ", " +
 
 /// One node of a written BVH file, in declaration (depth-first) order.
 struct FileNode {
-    int joint = -1;        ///< our joint whose FK position this node has
-    int parent = -1;       ///< index into the layout
+    int joint = -1;   ///< our joint whose FK position this node has
+    int parent = -1;  ///< index into the layout
     bool end_site = false;
-    bool added = false;    ///< End Site the writer adds under a leaf JOINT (OFFSET 0)
-    std::string name;      ///< name written (end sites: our name for them)
+    bool added = false;  ///< End Site the writer adds under a leaf JOINT (OFFSET 0)
+    std::string name;    ///< name written (end sites: our name for them)
 };
 
 /// What format_bvh writes: joints depth first, children in index order, an
@@ -175,7 +175,8 @@ std::string three_unavailable() {
     if (!fs::exists(pkg))
         return js_dir() + "/node_modules/three is missing: run scripts/setup.sh (it runs `npm ci` in tests/js)";
     auto r = testutil::run({"node", "--version"});
-    if (r.exit_code != 0) return "`node` is not on PATH (exit " + std::to_string(r.exit_code) + "): run scripts/setup.sh";
+    if (r.exit_code != 0)
+        return "`node` is not on PATH (exit " + std::to_string(r.exit_code) + "): run scripts/setup.sh";
     std::ifstream want_in(js_dir() + "/package.json"), have_in(pkg);
     const auto want = nlohmann::json::parse(want_in)["dependencies"]["three"].get<std::string>();
     const auto have = nlohmann::json::parse(have_in)["version"].get<std::string>();
@@ -209,7 +210,8 @@ ReaderResult read_with_three(const std::string& path, const std::vector<int>& fr
         n.name = b["name"].get<std::string>();
         n.parent = b["parent"].get<int>();
         n.end_site = b["endSite"].get<bool>();
-        for (const auto& p : b["positions"]) n.pos.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+        for (const auto& p : b["positions"])
+            n.pos.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
         res.nodes.push_back(std::move(n));
     }
     return res;
@@ -334,9 +336,9 @@ struct FileReport {
     std::string label;
     int nodes = 0;
     int added_end_sites = 0;
-    double max_diff[2] = {0, 0};        ///< |reader - expected| per reader
-    int affected[2] = {0, 0};           ///< nodes the reader reads differently from our FK
-    double max_vs_ours[2] = {0, 0};     ///< |reader - our FK| over those nodes
+    double max_diff[2] = {0, 0};            ///< |reader - expected| per reader
+    int affected[2] = {0, 0};               ///< nodes the reader reads differently from our FK
+    double max_vs_ours[2] = {0, 0};         ///< |reader - our FK| over those nodes
     std::vector<std::string> differing[2];  ///< joints whose own values a reader reads differently
     std::string differing_text[2];          ///< the same with their OFFSETs
 };
@@ -356,7 +358,8 @@ void check_reader(Reader reader, const Motion& m, const std::string& path, const
         if (differs[j]) {
             const Joint& jt = m.skeleton.joints[j];
             rep.differing[ri].push_back(jt.name);
-            rep.differing_text[ri] += (rep.differing_text[ri].empty() ? "" : ", ") + jt.name + " OFFSET " + fmt(jt.offset);
+            rep.differing_text[ri] +=
+                (rep.differing_text[ri].empty() ? "" : ", ") + jt.name + " OFFSET " + fmt(jt.offset);
         }
     if (must_agree) {
         INFO("joints whose position channels this reader reads differently: " << rep.differing_text[ri]);
@@ -389,7 +392,8 @@ void check_reader(Reader reader, const Motion& m, const std::string& path, const
         const ReaderNode& rn = rr.nodes[i];
         std::string want_name = fn.name;
         if (fn.end_site)
-            want_name = reader == Reader::Three ? "ENDSITE" : "EndSite_" + layout[static_cast<std::size_t>(fn.parent)].name;
+            want_name =
+                reader == Reader::Three ? "ENDSITE" : "EndSite_" + layout[static_cast<std::size_t>(fn.parent)].name;
         if (rn.name != want_name || rn.parent != fn.parent || rn.end_site != fn.end_site) {
             if (++shape_errors <= 10)
                 mismatches.push_back("node " + std::to_string(i) + ": reader has \"" + rn.name + "\" parent " +
@@ -425,8 +429,8 @@ std::string without_progress(const std::string& text) {
     std::istringstream in(text);
     std::string line, out;
     while (std::getline(in, line)) {
-        const bool progress = !line.empty() && line.back() == '%' &&
-                              line.find_first_not_of("0123456789. %") == std::string::npos;
+        const bool progress =
+            !line.empty() && line.back() == '%' && line.find_first_not_of("0123456789. %") == std::string::npos;
         if (!progress) out += line + "\n";
     }
     return out;
@@ -436,7 +440,8 @@ std::string without_progress(const std::string& text) {
 void check_assimp_cli(const std::string& path, const std::vector<FileNode>& layout) {
     auto r = testutil::run({"assimp", "info", path});
     INFO("assimp info " << path << ": exit " << r.exit_code << "\nstdout:\n"
-                        << without_progress(r.out) << "stderr:\n" << r.err);
+                        << without_progress(r.out) << "stderr:\n"
+                        << r.err);
     REQUIRE_MESSAGE(r.exit_code != 127, "the `assimp` CLI is not on PATH: run scripts/setup.sh (assimp-utils)");
     const std::string all = r.out + r.err;
     CHECK(all.find("ERROR") == std::string::npos);
@@ -449,7 +454,8 @@ void check_assimp_cli(const std::string& path, const std::vector<FileNode>& layo
         if (pos == std::string::npos) return -1;
         return std::atoi(r.out.c_str() + pos + 1 + key.size());
     };
-    const int joints = static_cast<int>(std::count_if(layout.begin(), layout.end(), [](const FileNode& n) { return !n.end_site; }));
+    const int joints =
+        static_cast<int>(std::count_if(layout.begin(), layout.end(), [](const FileNode& n) { return !n.end_site; }));
     CHECK(count_after("Nodes:") == static_cast<int>(layout.size()));
     CHECK(count_after("Animation Channels:") == joints);
     CHECK(count_after("Animations:") == 1);
@@ -462,8 +468,8 @@ void report(const FileReport& rep) {
         s << "; " << (ri == 0 ? "three.js" : "assimp") << " max |diff| " << fmt(rep.max_diff[ri], 3);
         if (rep.affected[ri] > 0)
             s << " (" << rep.affected[ri] << " nodes compared with the reader's reading of position channels, "
-              << "at most " << fmt(rep.max_vs_ours[ri], 6) << " from our FK; differing joints: " << rep.differing_text[ri]
-              << ")";
+              << "at most " << fmt(rep.max_vs_ours[ri], 6)
+              << " from our FK; differing joints: " << rep.differing_text[ri] << ")";
     }
     MESSAGE(s.str());
 }
@@ -485,7 +491,8 @@ FileReport check_written_file(const std::string& label, const Motion& m, const s
     rep.label = label;
     const auto layout = file_layout(m.skeleton);
     rep.nodes = static_cast<int>(layout.size());
-    rep.added_end_sites = static_cast<int>(std::count_if(layout.begin(), layout.end(), [](const FileNode& n) { return n.added; }));
+    rep.added_end_sites =
+        static_cast<int>(std::count_if(layout.begin(), layout.end(), [](const FileNode& n) { return n.added; }));
     const auto frames = sample_frames(m.frames);
     REQUIRE(frames.size() >= 2);
     check_reader(Reader::Three, m, path, layout, frames, must_agree, rep);
@@ -530,8 +537,8 @@ void check_track_positions(const SolveResult& r, const Motion& m, const std::str
             const double d = norm(got - want);
             if (d > worst) {
                 worst = d;
-                where = r.skeleton.joints[static_cast<std::size_t>(n)].name + " frame " + std::to_string(f) +
-                        ": FK " + fmt(got) + ", tracked " + fmt(want);
+                where = r.skeleton.joints[static_cast<std::size_t>(n)].name + " frame " + std::to_string(f) + ": FK " +
+                        fmt(got) + ", tracked " + fmt(want);
             }
         }
     }
@@ -543,7 +550,7 @@ void check_track_positions(const SolveResult& r, const Motion& m, const std::str
 
 struct PinchFiles {
     SolveResult result;
-    Motion motion[2];        ///< rotation, position
+    Motion motion[2];  ///< rotation, position
     std::string path[2];
 };
 

@@ -15,9 +15,9 @@
 #include "formats/bvh/bvh_reader.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/gltf/gltf.hpp"
+#include "formats/leap/leap_recording.hpp"
 #include "solve/solver.hpp"
 #include "util/io_util.hpp"
-#include "formats/leap/leap_recording.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -138,7 +138,8 @@ std::vector<JointPose> world_at_key(const Exported& e, int key) {
 /// World transforms halfway between keys k and k+1: LINEAR interpolation of
 /// the local transforms (slerp at 1/2 = normalised sum on the short arc).
 std::vector<JointPose> world_between(const Exported& e, int k) {
-    const int f0 = e.info.key_frames[static_cast<std::size_t>(k)], f1 = e.info.key_frames[static_cast<std::size_t>(k + 1)];
+    const int f0 = e.info.key_frames[static_cast<std::size_t>(k)],
+              f1 = e.info.key_frames[static_cast<std::size_t>(k + 1)];
     std::vector<Local> locals;
     for (std::size_t j = 0; j < e.motion.skeleton.joints.size(); ++j) {
         const Local a = local_of(e, j, f0), b = local_of(e, j, f1);
@@ -146,7 +147,9 @@ std::vector<JointPose> world_between(const Exported& e, int k) {
         double d = 0;
         for (int i = 0; i < 4; ++i) d += qa[static_cast<std::size_t>(i)] * qb[static_cast<std::size_t>(i)];
         std::array<double, 4> q{};
-        for (int i = 0; i < 4; ++i) q[static_cast<std::size_t>(i)] = qa[static_cast<std::size_t>(i)] + (d < 0 ? -1 : 1) * qb[static_cast<std::size_t>(i)];
+        for (int i = 0; i < 4; ++i)
+            q[static_cast<std::size_t>(i)] =
+                qa[static_cast<std::size_t>(i)] + (d < 0 ? -1 : 1) * qb[static_cast<std::size_t>(i)];
         const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         locals.push_back({(a.t + b.t) * 0.5, quat_to_basis(q[0] / n, q[1] / n, q[2] / n, q[3] / n)});
     }
@@ -220,7 +223,8 @@ ThreeResult check_three(const Exported& e) {
     for (int k : between) {
         // Halfway in float32 as three.js computes it from the keys.
         const double t = (static_cast<double>(e.info.key_times[static_cast<std::size_t>(k)]) +
-                          static_cast<double>(e.info.key_times[static_cast<std::size_t>(k + 1)])) / 2;
+                          static_cast<double>(e.info.key_times[static_cast<std::size_t>(k + 1)])) /
+                         2;
         char buf[64];
         std::snprintf(buf, sizeof buf, "@%.17g", t);
         argv.push_back(buf);
@@ -230,7 +234,9 @@ ThreeResult check_three(const Exported& e) {
     // Key times: those written, i.e. the take's timestamps (or i / fps) as float32.
     const auto& kt = out["keyTimes"];
     REQUIRE(kt.size() == static_cast<std::size_t>(keys));
-    for (int k = 0; k < keys; ++k) CHECK(kt[static_cast<std::size_t>(k)].get<double>() == static_cast<double>(e.info.key_times[static_cast<std::size_t>(k)]));
+    for (int k = 0; k < keys; ++k)
+        CHECK(kt[static_cast<std::size_t>(k)].get<double>() ==
+              static_cast<double>(e.info.key_times[static_cast<std::size_t>(k)]));
     // Nodes: our names (three.js left them alone), our hierarchy.
     const auto& nodes = out["nodes"];
     REQUIRE(nodes.size() == static_cast<std::size_t>(e.info.nodes));
@@ -249,13 +255,15 @@ ThreeResult check_three(const Exported& e) {
             const double d = norm(got - want[j].position);
             worst = std::max(worst, d);
             if (!(d <= kTol) && bad.size() < 12)
-                bad.push_back(what + " " + e.info.node_names[j] + ": three.js " + fmt(got) + ", our FK " + fmt(want[j].position));
+                bad.push_back(what + " " + e.info.node_names[j] + ": three.js " + fmt(got) + ", our FK " +
+                              fmt(want[j].position));
         }
     };
     for (std::size_t s = 0; s < key_samples.size(); ++s)
         compare(world_at_key(e, key_samples[s]), s, res.max_key, "key " + std::to_string(key_samples[s]));
     for (std::size_t s = 0; s < between.size(); ++s)
-        compare(world_between(e, between[s]), key_samples.size() + s, res.max_between, "between keys " + std::to_string(between[s]));
+        compare(world_between(e, between[s]), key_samples.size() + s, res.max_between,
+                "between keys " + std::to_string(between[s]));
     // Skinned vertices: linear blend skinning of our mesh with our FK.
     if (e.skinned()) {
         const auto& sk = out["skinned"];
@@ -276,14 +284,16 @@ ThreeResult check_three(const Exported& e) {
                     const float w = mesh.weights[v][static_cast<std::size_t>(c)];
                     if (w == 0) continue;
                     const std::size_t j = static_cast<std::size_t>(mesh.joints[v][static_cast<std::size_t>(c)]);
-                    want += (now[j].position + now[j].rotation * (transpose(bind[j].rotation) * (mesh.positions[v] - bind[j].position))) * w;
+                    want += (now[j].position +
+                             now[j].rotation * (transpose(bind[j].rotation) * (mesh.positions[v] - bind[j].position))) *
+                            w;
                 }
                 const Vec3 got = vec(verts[i]);
                 const double d = norm(got - want);
                 res.max_vertex = std::max(res.max_vertex, d);
                 if (!(d <= kTol) && bad.size() < 12)
-                    bad.push_back("key " + std::to_string(key_samples[sample]) + " vertex " + std::to_string(v) + ": three.js " +
-                                  fmt(got) + ", ours " + fmt(want));
+                    bad.push_back("key " + std::to_string(key_samples[sample]) + " vertex " + std::to_string(v) +
+                                  ": three.js " + fmt(got) + ", ours " + fmt(want));
             }
         }
     }
@@ -292,8 +302,8 @@ ThreeResult check_three(const Exported& e) {
     INFO("disagreements:" << all);
     CHECK(bad.empty());
     std::ostringstream msg;
-    msg << e.label << ": three.js " << out["three"].get<std::string>() << " max |three - our FK| at keys " << res.max_key
-        << " m, between keys " << res.max_between << " m";
+    msg << e.label << ": three.js " << out["three"].get<std::string>() << " max |three - our FK| at keys "
+        << res.max_key << " m, between keys " << res.max_between << " m";
     if (e.skinned()) msg << ", skinned vertices " << res.max_vertex << " m";
     MESSAGE(msg.str());
     return res;
@@ -347,8 +357,8 @@ const std::string kPinchLz = testutil::data("corpus/leap/pinch-57fps.json.lz");
 
 /// The take's export as `convert` makes it, and the check that the CLI file
 /// is byte for byte what the engine writes for it.
-Exported pinch_via_cli(const std::string& dir, const std::string& name, const std::vector<std::string>& extra, bool position,
-                       bool skeleton_only) {
+Exported pinch_via_cli(const std::string& dir, const std::string& name, const std::vector<std::string>& extra,
+                       bool position, bool skeleton_only) {
     Exported e;
     e.label = "pinch-57fps " + name;
     e.path = dir + "/" + name;
@@ -391,7 +401,8 @@ Take long_take() {
             f.timestamp_us = src.timestamp_us + loop * span;
             const double a = 25 * std::sin(2 * kPi * g / 600.0), b = 12 * std::sin(2 * kPi * g / 230.0);
             const Mat3 q = rot_y_deg(a) * rot_x_deg(b);
-            const Vec3 pivot{0, 180, 0}, drift{40 * std::sin(g / 150.0), 15 * std::cos(g / 90.0), 20 * std::sin(g / 310.0)};
+            const Vec3 pivot{0, 180, 0},
+                drift{40 * std::sin(g / 150.0), 15 * std::cos(g / 90.0), 20 * std::sin(g / 310.0)};
             auto move = [&](Vec3 p) { return pivot + q * (p - pivot) + drift; };
             for (Hand& h : f.hands) {
                 h.palm.position = move(h.palm.position);
@@ -416,7 +427,8 @@ Take long_take() {
 }
 
 /// A corpus BVH through `convert` (the unit and up guess included).
-Exported bvh_via_cli(const std::string& dir, const std::string& file, const std::string& out_name, double unit, UpAxis up) {
+Exported bvh_via_cli(const std::string& dir, const std::string& file, const std::string& out_name, double unit,
+                     UpAxis up) {
     Exported e;
     e.label = file + " -> " + out_name;
     e.path = dir + "/" + out_name;

@@ -93,10 +93,10 @@ TEST_CASE("anybody results: the AnyBodyCon log gives every value it holds") {
     };
     CHECK(num("Main.MyOutput") == 42.0);
     CHECK(num("pi") == doctest::Approx(M_PI).epsilon(1e-16));
-    CHECK(num("Renamed with spaces") == 100.0);   // renamed output: Main.SomeOldName
+    CHECK(num("Renamed with spaces") == 100.0);  // renamed output: Main.SomeOldName
     CHECK(log.find("Main.SomeOldName") == nullptr);
     CHECK(num("Main.SubFolder.SubOutput") == 42.0);
-    CHECK(num("ReNamedSubFolder.SubOutput") == 42.0);   // the folder renamed, its member follows
+    CHECK(num("ReNamedSubFolder.SubOutput") == 42.0);  // the folder renamed, its member follows
     CHECK(log.find("ReNamedSubFolder")->value.kind == DumpValue::Kind::Folder);
     CHECK(log.find("Main.SubFolder")->value.kind == DumpValue::Kind::Folder);
     CHECK(num("number") == 123.0);
@@ -136,8 +136,8 @@ TEST_CASE("anybody results: log values over several lines, errors, warnings, bro
     CHECK(log.errors.size() == 2);
     CHECK(log.warnings.size() == 1);
 
-    CHECK_THROWS_WITH_AS(parse_anybodycon_log("Main.X = {1, 2,\n3\n", "bad.log"),
-                         doctest::Contains("bad.log:1:"), InputError);
+    CHECK_THROWS_WITH_AS(parse_anybodycon_log("Main.X = {1, 2,\n3\n", "bad.log"), doctest::Contains("bad.log:1:"),
+                         InputError);
     CHECK_THROWS_WITH_AS(parse_anybodycon_log("Main.X = {{1, 2}, {3}};\n", "ragged.log"),
                          doctest::Contains("ragged.log:1:1: array rows of different lengths"), InputError);
     CHECK_THROWS_AS(parse_anybodycon_log("Main.X = {1, {2, 3}};\n", "mixed.log"), InputError);
@@ -214,8 +214,8 @@ TEST_CASE("anybody results: every dataset of the .anydata.h5 equals h5dump's rea
     Series via_ref = read_anydata_h5_series(h5, "Main.MyStudy.Output.Model.EllipsDist1.f1.r");
     CHECK(via_ref.resolved == "Main.MyStudy.Output.Model.Femur.CondyleOri.Focus1.r");
     CHECK(via_ref.data == read_anydata_h5_series(h5, "Model.Femur.CondyleOri.Focus1.r").data);
-    CHECK_THROWS_WITH_AS(read_anydata_h5_series(h5, "Model.Femur.rr"), doctest::Contains("no series \"Model.Femur.rr\""),
-                         InputError);
+    CHECK_THROWS_WITH_AS(read_anydata_h5_series(h5, "Model.Femur.rr"),
+                         doctest::Contains("no series \"Model.Femur.rr\""), InputError);
     CHECK_THROWS_WITH_AS(read_anydata_h5_series(h5, "Model.Femur"), doctest::Contains("is a folder"), InputError);
 }
 
@@ -254,7 +254,7 @@ TEST_CASE("cli: anybody results lists and extracts series from all three kinds")
         while (std::getline(in, tok, ',')) cells.push_back(std::stod(tok));
         REQUIRE(cells.size() == 6);
         CHECK(cells[0] == i);
-        CHECK(cells[1] == t.data[static_cast<std::size_t>(i)]);   // shortest round trip: exact
+        CHECK(cells[1] == t.data[static_cast<std::size_t>(i)]);  // shortest round trip: exact
         CHECK(cells[2] == fr.data[static_cast<std::size_t>(i) * 3]);
         CHECK(cells[4] == fr.data[static_cast<std::size_t>(i) * 3 + 2]);
         CHECK(cells[5] == ek.data[static_cast<std::size_t>(i)]);

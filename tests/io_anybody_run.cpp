@@ -6,24 +6,24 @@
 
 #include "anybody/anybody_results.hpp"
 #include "anybody/anybody_run.hpp"
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
 #include "util/process.hpp"
 
 #include <doctest/doctest.h>
 
-#include <csignal>
-#include <chrono>
-#include <mutex>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 using namespace rosemotion;
@@ -147,7 +147,7 @@ TEST_CASE("anybody run: nStep is rewritten in statements, not in comments or str
     CHECK(r.text == want);
     CHECK(rewrite_nstep("nStep=5;nStepX = 4; MynStep = 3; nStep\n  =\n  1e2 ;", 9).text ==
           "nStep=9;nStepX = 4; MynStep = 3; nStep\n  =\n  9 ;");
-    CHECK(rewrite_nstep("nStep = N_STEP;", 9).count == 0);   // an expression: left alone
+    CHECK(rewrite_nstep("nStep = N_STEP;", 9).count == 0);  // an expression: left alone
     CHECK(rewrite_nstep("/* nStep = 1; */ x = \"a\\\" nStep = 2;\";", 9).count == 0);
 }
 
@@ -161,7 +161,8 @@ TEST_CASE("anybody run: finding AnyBodyCon") {
     std::vector<std::string> searched;
     CHECK(!find_anybodycon("", &searched));
     CHECK(searched.size() >= 4);
-    CHECK_THROWS_WITH_AS(find_anybodycon(dir + "/nope", nullptr), doctest::Contains("no such file"), std::runtime_error);
+    CHECK_THROWS_WITH_AS(find_anybodycon(dir + "/nope", nullptr), doctest::Contains("no such file"),
+                         std::runtime_error);
     write_file_atomic(dir + "/plain.txt", "not a program");
     CHECK_THROWS_WITH_AS(find_anybodycon(dir + "/plain.txt", nullptr), doctest::Contains("not an executable"),
                          std::runtime_error);
@@ -284,7 +285,8 @@ ProcessOptions collecting(Collected& c, std::vector<std::string> argv) {
 
 // The signal disposition of SIGINT and SIGTERM (the runner must not change them).
 std::pair<void (*)(int), void (*)(int)> stop_handlers() {
-    struct sigaction a {}, b {};
+    struct sigaction a {
+    }, b{};
     ::sigaction(SIGINT, nullptr, &a);
     ::sigaction(SIGTERM, nullptr, &b);
     return {a.sa_handler, b.sa_handler};
@@ -296,11 +298,12 @@ TEST_CASE("process: stdout and stderr lines stream in order to a callback, exit 
     const auto handlers = stop_handlers();
     Collected c;
     Process p;
-    REQUIRE(p.start(collecting(c, {"/bin/sh", "-c",
-                                   "i=1; while [ $i -le 300 ]; do echo \"out $i\"; echo \"err $i\" >&2; i=$((i+1)); done; "
-                                   "printf 'crlf\\r\\n'; printf 'no line end'; exit 7"})));
+    REQUIRE(
+        p.start(collecting(c, {"/bin/sh", "-c",
+                               "i=1; while [ $i -le 300 ]; do echo \"out $i\"; echo \"err $i\" >&2; i=$((i+1)); done; "
+                               "printf 'crlf\\r\\n'; printf 'no line end'; exit 7"})));
     CHECK(p.pid() > 0);
-    CHECK(stop_handlers() == handlers);   // while it runs
+    CHECK(stop_handlers() == handlers);  // while it runs
     const ProcessResult& r = p.wait();
     CHECK(stop_handlers() == handlers);
     CHECK(r.started);
@@ -318,7 +321,7 @@ TEST_CASE("process: stdout and stderr lines stream in order to a callback, exit 
     CHECK(c.out[300] == "crlf");
     CHECK(c.out[301] == "no line end");
     CHECK(c.exits == 1);
-    CHECK(c.lines_at_exit == 602);   // on_exit came after the last line
+    CHECK(c.lines_at_exit == 602);  // on_exit came after the last line
     CHECK(r.lines == 602);
 }
 
@@ -370,7 +373,7 @@ TEST_CASE("process: cancel stops the child's whole group, a grandchild included"
     CHECK(p.running());
     CHECK_FALSE(p.wait_for(0.1));
     p.cancel();
-    p.cancel();   // idempotent
+    p.cancel();  // idempotent
     const ProcessResult& r = p.wait();
     CHECK_FALSE(p.running());
     CHECK(r.cancelled);
@@ -382,7 +385,8 @@ TEST_CASE("process: cancel stops the child's whole group, a grandchild included"
 
     // A child that ignores SIGTERM: SIGKILL after the grace period.
     Collected c2;
-    ProcessOptions stubborn = collecting(c2, {"/bin/sh", "-c", "trap '' TERM; echo ready; while :; do sleep 0.05; done"});
+    ProcessOptions stubborn =
+        collecting(c2, {"/bin/sh", "-c", "trap '' TERM; echo ready; while :; do sleep 0.05; done"});
     stubborn.kill_grace_s = 0.3;
     Process s;
     REQUIRE(s.start(stubborn));
@@ -474,7 +478,8 @@ TEST_CASE("cli: anybody run forwards Ctrl-C to AnyBodyCon and its group (exit 13
     env.set("FAKE_ANYBODYCON_RECORD", record);
     env.set("FAKE_ANYBODYCON_SLEEP", "60");
     std::string out = (model.parent_path() / "out.txt").string(), err = (model.parent_path() / "err.txt").string();
-    std::vector<std::string> argv{testutil::exe(), "anybody", "run", "--main", main, "--from", kPinch, "--anybodycon", kFake};
+    std::vector<std::string> argv{testutil::exe(), "anybody", "run",          "--main", main,
+                                  "--from",        kPinch,    "--anybodycon", kFake};
     pid_t pid = ::fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
@@ -494,15 +499,13 @@ TEST_CASE("cli: anybody run forwards Ctrl-C to AnyBodyCon and its group (exit 13
         try {
             auto rec = read_record(record);
             if (!rec["pid"].empty() && !rec["macro"].empty()) child = std::stol(rec["pid"][0]);
-        } catch (...) {
-        }
+        } catch (...) {}
         if (!child) ::usleep(20000);
     }
     REQUIRE(child > 0);
     ::kill(pid, SIGINT);
     int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     REQUIRE(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 130);
     CHECK(read_file(err).find("interrupted; AnyBodyCon was stopped") != std::string::npos);
@@ -553,7 +556,7 @@ TEST_CASE("cli: anybody run drives the stand-in AnyBodyCon end to end") {
     REQUIRE(log.find("Main.Study.nStep"));
     CHECK(log.find("Main.Study.nStep")->value.number == frames);
     const LogEntry* mcp = log.find("Main.Study.Output.JointAngleOutputs.MCPFlexionVec");
-    REQUIRE(mcp);   // printed over several lines by the stand-in
+    REQUIRE(mcp);  // printed over several lines by the stand-in
     CHECK(mcp->value.data == read_anyscript(ref_dir + "/Finger2.any").find("MCPFlexionVec")->value.numbers);
 
     // The study output it saved is found and read.
@@ -572,10 +575,11 @@ TEST_CASE("cli: anybody run drives the stand-in AnyBodyCon end to end") {
     CHECK(read_file(ref_dir + "/TimeSeries.any") != read_file((model / "Model/InterpolVec/TimeSeries.any").string()));
     CHECK(read_file(main).find("nStep = 30;") != std::string::npos);
     rec = read_record(record);
-    CHECK(rec["macro"][0] == "load \"HAND Main.any\"\noperation Main.Study.Kinematics\nrun\n"
-                             "classoperation Main.Study.Output.JointAngleOutputs \"Dump\"\n"
-                             "classoperation Main.Study.nStep \"Dump\"\n"
-                             "classoperation Main.HumanModel.Mannequin.Posture.Right \"Dump\"\nexit\n");
+    CHECK(rec["macro"][0] ==
+          "load \"HAND Main.any\"\noperation Main.Study.Kinematics\nrun\n"
+          "classoperation Main.Study.Output.JointAngleOutputs \"Dump\"\n"
+          "classoperation Main.Study.nStep \"Dump\"\n"
+          "classoperation Main.HumanModel.Mannequin.Posture.Right \"Dump\"\nexit\n");
 }
 
 TEST_CASE("cli: anybody run --ops ...,replay writes the replay macro and opens the AnyBody GUI beside AnyBodyCon") {
@@ -588,18 +592,20 @@ TEST_CASE("cli: anybody run --ops ...,replay writes the replay macro and opens t
     std::string gui_record = (model.parent_path() / "gui.txt").string();
     // The "GUI": records its arguments and working folder.
     write_file_atomic((bin / "AnyBody").string(),
-                      "#!/bin/sh\nout='" + gui_record + "'\n{ pwd; for a in \"$@\"; do echo \"$a\"; done; } > \"$out.part\" && "
-                      "mv \"$out.part\" \"$out\"\n");
+                      "#!/bin/sh\nout='" + gui_record +
+                          "'\n{ pwd; for a in \"$@\"; do echo \"$a\"; done; } > \"$out.part\" && "
+                          "mv \"$out.part\" \"$out\"\n");
     fs::permissions(bin / "AnyBody", fs::perms::owner_all);
     env.set("FAKE_ANYBODYCON_H5", kH5);
     auto r = run({testutil::exe(), "anybody", "run", "--main", main, "--from", kPinch, "--ops",
                   "replay,save-h5,load,inverse-dynamics", "--anybodycon", (bin / "AnyBodyCon").string()});
     REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     fs::path replay = model / "HAND Main.rosemotion-replay.anymcr";
-    CHECK(read_file(replay.string()) == "load \"HAND Main.any\"\n"
-                                        "classoperation Main.Study.Output \"Load data\" --file=\"Output/HAND Main.anydata.h5\"\n"
-                                        "operation Main.Study.ReplayKinematics\nrun\n");
-    for (int i = 0; i < 250 && !fs::exists(gui_record); ++i) ::usleep(20000);   // it runs detached
+    CHECK(read_file(replay.string()) ==
+          "load \"HAND Main.any\"\n"
+          "classoperation Main.Study.Output \"Load data\" --file=\"Output/HAND Main.anydata.h5\"\n"
+          "operation Main.Study.ReplayKinematics\nrun\n");
+    for (int i = 0; i < 250 && !fs::exists(gui_record); ++i) ::usleep(20000);  // it runs detached
     REQUIRE(fs::exists(gui_record));
     CHECK(read_file(gui_record) == model.string() + "\n-m\nHAND Main.rosemotion-replay.anymcr\n");
 }
@@ -623,7 +629,7 @@ TEST_CASE("cli: anybody run --dry-run, no AnyBodyCon, failures and time-out") {
     CHECK(r.out.find("dry run: would set " + main + ": nStep = 133") != std::string::npos);
     CHECK(r.out.find("dry run: would run in " + model.string()) != std::string::npos);
     CHECK(r.out.find(kFake + " -m 'HAND Main.rosemotion.anymcr' /deb 0 /ni") != std::string::npos);
-    CHECK(read_file(main) == kMain);   // --nstep, but a dry run: MAIN untouched
+    CHECK(read_file(main) == kMain);  // --nstep, but a dry run: MAIN untouched
     CHECK(!fs::exists(model / "Model"));
 
     // No AnyBodyCon anywhere: the files and the macro are written, exit 2, the macro named.

@@ -3,17 +3,17 @@
 // hand-written files, the frame cut, all-or-nothing writes, and the CLI.
 #include "test_util.hpp"
 
-#include "solve/angles.hpp"
-#include "formats/csv/angles_csv.hpp"
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/bvh/bvh_reader.hpp"
 #include "formats/bvh/bvh_writer.hpp"
-#include "util/error.hpp"
-#include "solve/solver.hpp"
-#include "util/io_util.hpp"
+#include "formats/csv/angles_csv.hpp"
 #include "formats/leap/leap_recording.hpp"
+#include "solve/angles.hpp"
+#include "solve/solver.hpp"
+#include "util/error.hpp"
+#include "util/io_util.hpp"
 
 #include <doctest/doctest.h>
 
@@ -32,7 +32,7 @@ namespace {
 
 const std::string kPinch = testutil::data("corpus/leap/pinch-57fps.json");
 const std::string kCorpus = testutil::data("corpus/anyscript");
-const char* const kNine[] = {"Finger1.any", "Finger2.any", "Finger3.any", "Finger4.any", "Finger5.any",
+const char* const kNine[] = {"Finger1.any", "Finger2.any", "Finger3.any",    "Finger4.any",     "Finger5.any",
                              "Wrist.any",   "Elbow.any",   "TimeSeries.any", "FingerLength.any"};
 
 // golden[frame][joint] = x, y, z (degrees)
@@ -157,7 +157,7 @@ TEST_CASE("anyscript writer: pinch-57fps (anybody-horizontal) follows docs/anysc
     auto paths = write_interpolation_files(dir, angles_of(r), r.skeleton, h);
     REQUIRE(paths.size() == 9);
     for (const char* f : kNine) CHECK(fs::exists(fs::path(dir) / f));
-    CHECK(testutil::list_dir(dir).size() == 9);   // no temporaries left
+    CHECK(testutil::list_dir(dir).size() == 9);  // no temporaries left
 
     Golden g = read_golden();
     REQUIRE(g.size() == 133);
@@ -191,7 +191,9 @@ TEST_CASE("anyscript writer: pinch-57fps (anybody-horizontal) follows docs/anysc
         REQUIRE(regexed[rule.file].count(rule.vec) == 1);
         CHECK(regexed[rule.file][rule.vec] == ours);
         for (int f = 0; f < 133; ++f) {
-            double want = rule.scale * g[static_cast<std::size_t>(f)].at(rule.node)[static_cast<std::size_t>(rule.axis)] + rule.add;
+            double want =
+                rule.scale * g[static_cast<std::size_t>(f)].at(rule.node)[static_cast<std::size_t>(rule.axis)] +
+                rule.add;
             const std::string& sp = item->value.spelling[static_cast<std::size_t>(f)];
             auto dot = sp.find('.');
             REQUIRE(dot != std::string::npos);
@@ -247,9 +249,13 @@ TEST_CASE("anyscript writer: pinch-57fps (anybody-horizontal) follows docs/anysc
     for (auto it = std::sregex_iterator(fl.begin(), fl.end(), dv); it != std::sregex_iterator(); ++it)
         len[(*it)[1]] = std::strtod(std::string((*it)[2]).c_str(), nullptr);
     CHECK(len.size() == 22);
-    auto off = [&](const std::string& node) { return r.skeleton.joints[static_cast<std::size_t>(r.skeleton.find("Right" + node))].offset; };
+    auto off = [&](const std::string& node) {
+        return r.skeleton.joints[static_cast<std::size_t>(r.skeleton.find("Right" + node))].offset;
+    };
     CHECK(len["LowerArmLength"] == norm(off("Hand")) / 1000);
-    double hl = norm(off("HandMiddle1") + off("HandMiddle2") + off("HandMiddle3") + off("HandMiddle4") + off("HandMiddle4_Nub")) / 1000;
+    double hl = norm(off("HandMiddle1") + off("HandMiddle2") + off("HandMiddle3") + off("HandMiddle4") +
+                     off("HandMiddle4_Nub")) /
+                1000;
     CHECK(len["HandLength"] == hl);
     CHECK(len["HandBreadth"] == hl * 0.098 / 0.2);
     CHECK(len["ThumbMCLength"] == norm(off("HandThumb3")) / 1000);
@@ -263,9 +269,9 @@ TEST_CASE("anyscript writer: pinch-57fps (anybody-horizontal) follows docs/anysc
         CHECK(len[p + "MPLength"] == norm(off(n + "4")) / 1000);
         CHECK(len[p + "DPLength"] == norm(off(n + "4_Nub")) / 1000);
     }
-    for (auto& [k, v] : len) CHECK_MESSAGE(v > 0.005, k);   // plausible human lengths
+    for (auto& [k, v] : len) CHECK_MESSAGE(v > 0.005, k);  // plausible human lengths
     CHECK(models["FingerLength.any"].find("HandLength")->value.kind == AnyValue::Kind::DesignVar);
-    static const std::regex plain(R"(= DesignVar\(0\.[0-9]+\);\n)");   // fixed notation, no exponent
+    static const std::regex plain(R"(= DesignVar\(0\.[0-9]+\);\n)");  // fixed notation, no exponent
     CHECK(std::distance(std::sregex_iterator(fl.begin(), fl.end(), plain), std::sregex_iterator()) == 22);
 }
 
@@ -273,7 +279,7 @@ TEST_CASE("anyscript writer: number formats, time series decimals, left hands, r
     CHECK(format_angle_2(-0.004) == "0.00");
     CHECK(format_angle_2(-0.0) == "0.00");
     CHECK(format_angle_2(-0.006) == "-0.01");
-    CHECK(format_angle_2(1.005) == "1.00");   // 1.00499999999999989...
+    CHECK(format_angle_2(1.005) == "1.00");  // 1.00499999999999989...
     CHECK(format_angle_2(95 + 12.345678) == "107.35");
     CHECK(format_angle_2(-1234.5) == "-1234.50");
     CHECK(format_time_serie(2) == std::vector<std::string>{"0.00000", "1.00000"});
@@ -281,7 +287,7 @@ TEST_CASE("anyscript writer: number formats, time series decimals, left hands, r
     CHECK_THROWS_AS(format_time_serie(1), std::invalid_argument);
     int d = 0;
     CHECK(format_time_serie(100001, &d).size() == 100001);
-    CHECK(d == 5);   // steps of exactly 1e-5 still print distinct
+    CHECK(d == 5);  // steps of exactly 1e-5 still print distinct
     for (int n : {150000, 1000002}) {
         auto t = format_time_serie(n, &d);
         CAPTURE(n);
@@ -306,7 +312,8 @@ TEST_CASE("anyscript writer: number formats, time series decimals, left hands, r
     REQUIRE(left.size() == 9);
     for (std::size_t i = 0; i < 9; ++i) {
         CHECK(left[i].name == kNine[i]);
-        AnyScriptModel lm = parse_anyscript(left[i].text, left[i].name), rm = parse_anyscript(right[i].text, right[i].name);
+        AnyScriptModel lm = parse_anyscript(left[i].text, left[i].name),
+                       rm = parse_anyscript(right[i].text, right[i].name);
         auto lv = lm.vectors(), rv = rm.vectors();
         REQUIRE(lv.size() == rv.size());
         for (std::size_t k = 0; k < lv.size(); ++k) CHECK(lv[k]->value.spelling == rv[k]->value.spelling);
@@ -321,7 +328,8 @@ TEST_CASE("anyscript writer: number formats, time series decimals, left hands, r
     CHECK_THROWS_AS(format_interpolation_files(one, sk, {}), std::invalid_argument);
     JointAngles bad = angles_of(r);
     bad.deg[3 * 5] = std::nan("");
-    CHECK_THROWS_WITH_AS(format_interpolation_files(bad, r.skeleton, {}), doctest::Contains("non-finite"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(format_interpolation_files(bad, r.skeleton, {}), doctest::Contains("non-finite"),
+                         std::invalid_argument);
     Skeleton nohand;
     CHECK_THROWS_AS(format_interpolation_files(angles_of(r), nohand, {}), std::invalid_argument);
 }
@@ -346,7 +354,7 @@ TEST_CASE("anyscript reader: every corpus file parses into its vectors") {
         CAPTURE(name);
         std::string text = read_file(path);
         AnyScriptModel m = parse_anyscript(text, path);
-        CHECK(format_anyscript(m) == text);   // every byte kept
+        CHECK(format_anyscript(m) == text);  // every byte kept
         REQUIRE(!m.items.empty());
         CHECK(m.items[0].kind == AnyItem::Kind::Comment);
         CHECK(m.items[0].text.rfind("//", 0) == 0);
@@ -365,7 +373,7 @@ TEST_CASE("anyscript reader: every corpus file parses into its vectors") {
     CHECK(ts.spelling.front() == "0.0000");
     CHECK(ts.numbers.back() == 1.0);
     auto wr = read_anyscript(kCorpus + "/Wrist.any").find("WristAbductionVec")->value.spelling;
-    CHECK(std::find(wr.begin(), wr.end(), "-0.00") != wr.end());   // the original wrote "-0.00"; we read it
+    CHECK(std::find(wr.begin(), wr.end(), "-0.00") != wr.end());  // the original wrote "-0.00"; we read it
 }
 
 TEST_CASE("anyscript reader: statements, comments, line breaks, DesignVar, folders") {
@@ -424,7 +432,7 @@ TEST_CASE("anyscript reader: statements, comments, line breaks, DesignVar, folde
     std::string out = format_anyscript(m);
     CHECK(out.find("// inner\n/* mid */\nAnyVector B = {\n  7, 8\n};\nAnyMatrix M") != std::string::npos);
     AnyScriptModel back = parse_anyscript(out, "t2.any");
-    CHECK(back.items.size() == m.items.size() + 2);   // the two comments are items now
+    CHECK(back.items.size() == m.items.size() + 2);  // the two comments are items now
     CHECK(back.find("B")->value.numbers == std::vector<double>{7, 8});
     CHECK(format_anyscript(back) == out);
 
@@ -445,7 +453,8 @@ TEST_CASE("anyscript reader: malformed input gives file:line:column: expected ..
     const std::vector<Case> cases = {
         {"AnyVector A = {1, 2, 3;\n", "m.any:1:23: expected '}' to close the '{' at line 1, column 15, found ';'"},
         {"// ok\n/* open", "m.any:2:1: expected '*/' to close this comment before the end of the file"},
-        {"AnyVector A = {1, 2}\nAnyVector B = {3};", "m.any:1:21: expected ';' after the value of A, found 'AnyVector'"},
+        {"AnyVector A = {1, 2}\nAnyVector B = {3};",
+         "m.any:1:21: expected ';' after the value of A, found 'AnyVector'"},
         {"AnyVector A {1};", "m.any:1:13: expected '=' after AnyVector A, found '{'"},
         {"AnyVector = {1};", "m.any:1:11: expected a name after AnyVector, found '='"},
         {"AnyVector A = {1,, 2};", "m.any:1:18: expected a value before ','"},
@@ -458,7 +467,8 @@ TEST_CASE("anyscript reader: malformed input gives file:line:column: expected ..
         {"AnyVar x = 1e999;", "m.any:1:12: expected a finite number, found 1e999"},
         {"AnyVector A = {1, 2}", "m.any:1:21: expected ';' after this statement, found the end of the file"},
         {"AnyFolder F = {\n  AnyVar a = 1;\n", "m.any:1:15: expected '}' to close this '{' before the end of the file"},
-        {"HandLength = DesignVar(0.2)\nHandBreadth = DesignVar(0.1);", "m.any:1:28: expected ';' after the value of HandLength, found 'HandBreadth'"},
+        {"HandLength = DesignVar(0.2)\nHandBreadth = DesignVar(0.1);",
+         "m.any:1:28: expected ';' after the value of HandLength, found 'HandBreadth'"},
         {"AnyVar x = ;", "m.any:1:11: expected a value after '='"},
         {";", "m.any:1:1: expected a statement before ';'"},
     };
@@ -506,7 +516,7 @@ TEST_CASE("anyscript cut: the corpus folder cut to a range, everything else unch
         CHECK(res.frames_before == 203);
         CHECK(res.frames_after == kept);
         CHECK(res.files.size() == 8);
-        CHECK(testutil::list_dir(dir).size() == 8);   // no temporaries or backups left
+        CHECK(testutil::list_dir(dir).size() == 8);  // no temporaries or backups left
         const auto times = format_time_serie(kept);
         for (auto& path : testutil::list_dir(kCorpus, ".any")) {
             std::string name = fs::path(path).filename().string();
@@ -530,7 +540,7 @@ TEST_CASE("anyscript cut: the corpus folder cut to a range, everything else unch
                     CHECK(y.value.spelling == times);
                 } else {
                     std::vector<std::string> want(x.value.spelling.begin() + (a - 1), x.value.spelling.begin() + b);
-                    CHECK(y.value.spelling == want);   // kept values keep their spelling
+                    CHECK(y.value.spelling == want);  // kept values keep their spelling
                 }
             }
             CHECK(regex_vectors(read_file(dir + "/" + name)).size() == before.vectors().size());
@@ -588,10 +598,13 @@ TEST_CASE("anyscript cut: failures are clear and leave the files byte-identical"
     // A rename that fails half-way is undone: every file as before, no leftovers.
     std::string d3 = copy_corpus("anyscript-cut-rollback");
     fs::remove(d3 + "/Wrist.any");
-    fs::create_directory(d3 + "/Wrist.any");   // not a file: skipped by the cut, but blocks writes
+    fs::create_directory(d3 + "/Wrist.any");  // not a file: skipped by the cut, but blocks writes
     auto snap = dir_bytes(d3);
-    std::vector<NamedText> files = {{"Elbow.any", "new elbow\n"}, {"Finger1.any", "new\n"}, {"Brand.any", "x\n"},
-                                    {"Wrist.any", "cannot\n"}, {"TimeSeries.any", "late\n"}};
+    std::vector<NamedText> files = {{"Elbow.any", "new elbow\n"},
+                                    {"Finger1.any", "new\n"},
+                                    {"Brand.any", "x\n"},
+                                    {"Wrist.any", "cannot\n"},
+                                    {"TimeSeries.any", "late\n"}};
     CHECK_THROWS_WITH_AS(write_files_together(d3, files), doctest::Contains("no file in"), std::runtime_error);
     CHECK(dir_bytes(d3) == snap);
     CHECK_THROWS_AS(write_files_together(d3 + "/nope", {{"a.any", "x"}}), std::runtime_error);
@@ -605,7 +618,8 @@ TEST_CASE("anyscript: hand_rest_skeleton of rotation- and position-mode BVH") {
     REQUIRE(a.joints.size() == 27);
     for (int n = 0; n < 27; ++n) {
         CHECK(a.joints[static_cast<std::size_t>(n)].name == r.skeleton.joints[static_cast<std::size_t>(n)].name);
-        CHECK(norm(a.joints[static_cast<std::size_t>(n)].offset - r.skeleton.joints[static_cast<std::size_t>(n)].offset) < 1e-12);
+        CHECK(norm(a.joints[static_cast<std::size_t>(n)].offset -
+                   r.skeleton.joints[static_cast<std::size_t>(n)].offset) < 1e-12);
     }
     // Position mode: OFFSET 0, the bone lengths come from the first frame's channels.
     std::string text = format_bvh(to_motion(r, BvhChannels::Position));
@@ -614,14 +628,16 @@ TEST_CASE("anyscript: hand_rest_skeleton of rotation- and position-mode BVH") {
     Skeleton b = hand_rest_skeleton(pos, "pos.bvh");
     for (int n = 2; n < 27; ++n) {
         CAPTURE(b.joints[static_cast<std::size_t>(n)].name);
-        CHECK(std::fabs(norm(b.joints[static_cast<std::size_t>(n)].offset) - norm(r.skeleton.joints[static_cast<std::size_t>(n)].offset)) < 1e-5);
+        CHECK(std::fabs(norm(b.joints[static_cast<std::size_t>(n)].offset) -
+                        norm(r.skeleton.joints[static_cast<std::size_t>(n)].offset)) < 1e-5);
     }
     // Not the hand skeleton: clear messages.
     auto cmu = read_bvh(testutil::data("corpus/bvh/cmu_01_01_mb.bvh")).motion;
     CHECK(error_of([&] { hand_rest_skeleton(cmu, "cmu.bvh"); }).find("cmu.bvh: not the 27-node hand skeleton") == 0);
     Motion cut = rot;
     cut.skeleton.joints[static_cast<std::size_t>(cut.skeleton.find("RightHandRing4_Nub"))].name = "Tip";
-    CHECK(error_of([&] { hand_rest_skeleton(cut, "x.bvh"); }).find("no joint named RightHandRing4_Nub") != std::string::npos);
+    CHECK(error_of([&] { hand_rest_skeleton(cut, "x.bvh"); }).find("no joint named RightHandRing4_Nub") !=
+          std::string::npos);
 }
 
 TEST_CASE("cli: convert --to anybody writes the nine files from a recording or a hand BVH") {
@@ -633,7 +649,7 @@ TEST_CASE("cli: convert --to anybody writes the nine files from a recording or a
     for (const char* f : kNine) {
         CAPTURE(f);
         std::string text = read_file(dir + "/h/" + std::string(f));
-        CHECK(text.find("// Reference: anybody-horizontal;") != std::string::npos);   // the default here
+        CHECK(text.find("// Reference: anybody-horizontal;") != std::string::npos);  // the default here
         parse_anyscript(text, f);
     }
     // Same values as the engine gives for the .json: by default the wrist and
@@ -655,14 +671,16 @@ TEST_CASE("cli: convert --to anybody writes the nine files from a recording or a
     for (double v : wrist.find("WristFlexionVec")->value.numbers) CHECK(v == 0.0);
     for (double v : elbow.find("ElbowPronationVec")->value.numbers) CHECK(v == 95.0);
     CHECK(read_file(dir + "/h/Wrist.any").find("not measured") != std::string::npos);
-    r = run({testutil::exe(), "convert", kPinch, dir + "/ff", "--to", "anybody", "--reference", "first-frame", "--range", "5:24"});
+    r = run({testutil::exe(), "convert", kPinch, dir + "/ff", "--to", "anybody", "--reference", "first-frame",
+             "--range", "5:24"});
     REQUIRE(r.exit_code == 0);
     CHECK(read_file(dir + "/ff/Wrist.any").find("// Reference: first-frame;") != std::string::npos);
     CHECK(read_anyscript(dir + "/ff/Finger3.any").find("PIPFlexionVec")->value.numbers.size() == 20);
     // The plain convert default stays first-frame.
     r = run({testutil::exe(), "convert", kPinch, dir + "/a.bvh"});
     REQUIRE(r.exit_code == 0);
-    r = run({testutil::exe(), "convert", kPinch, dir + "/p.bvh", "--channels", "position", "--reference", "anybody-horizontal"});
+    r = run({testutil::exe(), "convert", kPinch, dir + "/p.bvh", "--channels", "position", "--reference",
+             "anybody-horizontal"});
     REQUIRE(r.exit_code == 0);
     for (const char* b : {"a.bvh", "p.bvh"}) {
         CAPTURE(b);
@@ -678,8 +696,9 @@ TEST_CASE("cli: convert --to anybody writes the nine files from a recording or a
         auto off = s.skeleton.joints[static_cast<std::size_t>(s.skeleton.find("RightHandIndex3"))].offset;
         // rotation BVH: its OFFSETs (frame 1); position BVH: the first kept frame (2).
         SolveResult ff = solve_pinch(ReferenceMode::FirstFrame, std::string(b) == "a.bvh" ? 0 : 2);
-        double want = norm(ff.skeleton.joints[static_cast<std::size_t>(ff.skeleton.find("RightHandIndex3"))].offset) / 1000;
-        CHECK(std::fabs(norm(off) / 1000 - want) < 1e-3);   // same bone, any mode
+        double want =
+            norm(ff.skeleton.joints[static_cast<std::size_t>(ff.skeleton.find("RightHandIndex3"))].offset) / 1000;
+        CHECK(std::fabs(norm(off) / 1000 - want) < 1e-3);  // same bone, any mode
         CHECK(len.find("Finger2PPLength")->value.numbers[0] == doctest::Approx(want).epsilon(1e-6));
     }
     // A BVH angle table equals the recording's (2 decimals) in the same mode.
@@ -730,7 +749,8 @@ TEST_CASE("cli: anybody cut, and bad input exits 2 with located messages") {
         {{"convert", kPinch, bad_dir + "/file.txt", "--to", "anybody"}, "is not a folder"},
         {{"convert", kPinch, bad_dir + "/out", "--to", "anybody", "--range", "5:5"}, "at least 2 frames"},
         {{"convert", kPinch, bad_dir + "/out", "--to", "anybody", "--range", "500:600"}, "range"},
-        {{"convert", testutil::data("corpus/bvh/cmu_01_01_mb.bvh"), bad_dir + "/out", "--to", "anybody"}, "not the 27-node hand skeleton"},
+        {{"convert", testutil::data("corpus/bvh/cmu_01_01_mb.bvh"), bad_dir + "/out", "--to", "anybody"},
+         "not the 27-node hand skeleton"},
         {{"convert", kPinch, bad_dir + "/out", "--to", "anyscript"}, "--to"},
     };
     for (auto& c : cases) {
@@ -742,5 +762,5 @@ TEST_CASE("cli: anybody cut, and bad input exits 2 with located messages") {
         CHECK(rr.exit_code == 2);
         CHECK(rr.err.find(c.needle) != std::string::npos);
     }
-    CHECK(dir_bytes(bad_dir) == snap);   // nothing written, no output folder created
+    CHECK(dir_bytes(bad_dir) == snap);  // nothing written, no output folder created
 }

@@ -2,9 +2,9 @@
 // malformed input, the writer's exact output, round trips and FK.
 #include "test_util.hpp"
 
+#include "bench/bench_bvh.hpp"
 #include "formats/bvh/bvh_reader.hpp"
 #include "formats/bvh/bvh_writer.hpp"
-#include "bench/bench_bvh.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
 
@@ -12,9 +12,9 @@
 
 #include <algorithm>
 #include <clocale>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
@@ -25,26 +25,26 @@ namespace {
 
 // docs/bvh.md 6 reference, plus a second (zero) frame.
 const char* kGood =
-    "HIERARCHY\n"                                                               // 1
-    "ROOT Root\n"                                                               // 2
-    "{\n"                                                                       // 3
-    "\tOFFSET 0 0 0\n"                                                          // 4
+    "HIERARCHY\n"                                                                 // 1
+    "ROOT Root\n"                                                                 // 2
+    "{\n"                                                                         // 3
+    "\tOFFSET 0 0 0\n"                                                            // 4
     "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"  // 5
-    "\tJOINT Arm\n"                                                             // 6
-    "\t{\n"                                                                     // 7
-    "\t\tOFFSET 0 10 0\n"                                                       // 8
-    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"                            // 9
-    "\t\tEnd Site\n"                                                            // 10
-    "\t\t{\n"                                                                   // 11
-    "\t\t\tOFFSET 5 0 0\n"                                                      // 12
-    "\t\t}\n"                                                                   // 13
-    "\t}\n"                                                                     // 14
-    "}\n"                                                                       // 15
-    "MOTION\n"                                                                  // 16
-    "Frames: 2\n"                                                               // 17
-    "Frame Time: 0.0333333\n"                                                   // 18
-    "1 2 3 30 45 60 10 20 70\n"                                                 // 19
-    "0 0 0 0 0 0 0 0 0\n";                                                      // 20
+    "\tJOINT Arm\n"                                                               // 6
+    "\t{\n"                                                                       // 7
+    "\t\tOFFSET 0 10 0\n"                                                         // 8
+    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"                              // 9
+    "\t\tEnd Site\n"                                                              // 10
+    "\t\t{\n"                                                                     // 11
+    "\t\t\tOFFSET 5 0 0\n"                                                        // 12
+    "\t\t}\n"                                                                     // 13
+    "\t}\n"                                                                       // 14
+    "}\n"                                                                         // 15
+    "MOTION\n"                                                                    // 16
+    "Frames: 2\n"                                                                 // 17
+    "Frame Time: 0.0333333\n"                                                     // 18
+    "1 2 3 30 45 60 10 20 70\n"                                                   // 19
+    "0 0 0 0 0 0 0 0 0\n";                                                        // 20
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
     auto i = s.find(from);
@@ -75,12 +75,12 @@ std::string error_of(const std::string& text, const std::string& file = "t.bvh")
     return "";
 }
 
-#define CHECK_ERROR(text, where, what)                     \
-    do {                                                   \
-        std::string e_ = error_of(text);                   \
-        INFO(e_);                                          \
+#define CHECK_ERROR(text, where, what)                        \
+    do {                                                      \
+        std::string e_ = error_of(text);                      \
+        INFO(e_);                                             \
         CHECK(e_.rfind("t.bvh:" where ": expected", 0) == 0); \
-        CHECK(e_.find(what) != std::string::npos);         \
+        CHECK(e_.find(what) != std::string::npos);            \
     } while (0)
 
 std::string corpus(const std::string& name) { return testutil::data("corpus/bvh/" + name); }
@@ -238,8 +238,7 @@ TEST_CASE("bvh dialects: channel counts, several roots, nub names, frame counts"
     // 1 and 2 channels; a non-root joint with 6.
     auto r = parse_bvh(replace(replace(good, "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation",
                                        "CHANNELS 1 Yrotation"),
-                               "1 2 3 30 45 60 10 20 70\n0 0 0 0 0 0 0 0 0",
-                               "60 10 20 70\n0 0 0 0"),
+                               "1 2 3 30 45 60 10 20 70\n0 0 0 0 0 0 0 0 0", "60 10 20 70\n0 0 0 0"),
                        "t.bvh");
     CHECK(r.motion.skeleton.joints[0].channels == std::vector<Channel>{Channel::Yrotation});
     CHECK(r.motion.skeleton.joints[1].first_channel == 1);
@@ -249,9 +248,10 @@ TEST_CASE("bvh dialects: channel counts, several roots, nub names, frame counts"
                          "t.bvh");
     CHECK(six.motion.skeleton.joints[1].channels.size() == 6);
     CHECK(six.motion.skeleton.channel_count() == 12);
-    auto two = parse_bvh(replace(replace(good, "CHANNELS 3 Zrotation Xrotation Yrotation", "channels 2 zrotation xrotation"),
-                                 "10 20 70\n0 0 0 0 0 0 0 0 0", "10 20\n0 0 0 0 0 0 0 0"),
-                         "t.bvh");
+    auto two =
+        parse_bvh(replace(replace(good, "CHANNELS 3 Zrotation Xrotation Yrotation", "channels 2 zrotation xrotation"),
+                          "10 20 70\n0 0 0 0 0 0 0 0 0", "10 20\n0 0 0 0 0 0 0 0"),
+                  "t.bvh");
     CHECK(two.motion.skeleton.channel_count() == 8);
 
     // A JOINT already called "Arm_Nub": the end site gets a suffix.
@@ -276,8 +276,8 @@ TEST_CASE("bvh dialects: channel counts, several roots, nub names, frame counts"
     auto junk = parse_bvh(good + "# exported by something\n1 2\n\x01\x02\n", "t.bvh");
     CHECK(junk.motion.frames == 2);
     CHECK(has_warning(junk, "t.bvh:21: ignoring 3 lines after the last frame"));
-    auto zero = parse_bvh(replace(replace(good, "Frames: 2", "Frames: 0"), "1 2 3 30 45 60 10 20 70\n0 0 0 0 0 0 0 0 0\n", ""),
-                          "t.bvh");
+    auto zero = parse_bvh(
+        replace(replace(good, "Frames: 2", "Frames: 0"), "1 2 3 30 45 60 10 20 70\n0 0 0 0 0 0 0 0 0\n", ""), "t.bvh");
     CHECK(zero.motion.frames == 0);
     CHECK(zero.warnings.empty());
 
@@ -294,12 +294,16 @@ TEST_CASE("bvh malformed input: located errors") {
     const std::string good = kGood;
     CHECK_ERROR("", "1:1", "HIERARCHY");
     CHECK_ERROR("  \n\n", "3:1", "found end of file");
-    CHECK_ERROR(std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "1:1", "'\\x7fELF\\x02\\x01\\x01\\x00");
+    CHECK_ERROR(std::string("\x7f"
+                            "ELF\x02\x01\x01\0\0\0",
+                            10),
+                "1:1", "'\\x7fELF\\x02\\x01\\x01\\x00");
     CHECK_ERROR("HIERARCHY\n", "2:1", "ROOT");
     CHECK_ERROR(good.substr(0, good.find("MOTION")), "16:1", "expected MOTION");
     CHECK_ERROR(replace(good, "Frame Time: 0.0333333\n", ""), "18:1", "'Frame Time:'");
     CHECK_ERROR(replace(good, "Frame Time: 0.0333333", "Frame Time:"), "18:12", "frame time");
-    CHECK_ERROR(replace(good, "Frames: 2\n", ""), "17:1", "expected 'Frames:' after MOTION, found 'Frame Time: 0.0333333'");
+    CHECK_ERROR(replace(good, "Frames: 2\n", ""), "17:1",
+                "expected 'Frames:' after MOTION, found 'Frame Time: 0.0333333'");
     CHECK_ERROR(replace(good, "Frame Time:", "Frame Tme:"), "18:1", "found 'Frame Tme: 0.0333333'");
     CHECK_ERROR(replace(good, "Frames: 2", "Frames: two"), "17:9", "frame count");
     CHECK_ERROR(replace(good, "Frames: 2", "Frames: 99999999999"), "17:9", "at most");
@@ -324,9 +328,12 @@ TEST_CASE("bvh malformed input: located errors") {
     CHECK_ERROR(replace(good, "OFFSET 0 10 0", "OFFSET 0 1,5 0"), "8:12", "'1,5'");
     CHECK_ERROR(replace(good, "OFFSET 0 10 0", "OFFSET 0 10"), "9:3", "found 'CHANNELS'");
     // Frame values.
-    CHECK_ERROR(replace(good, "0 0 0 0 0 0 0 0 0", "0 0 0 0 0 0 0 0"), "20:16", "expected 9 values in frame 2, found 8");
-    CHECK_ERROR(replace(good, "0 0 0 0 0 0 0 0 0", "0 0 0 0 0 0 0 0 0 0 0"), "20:19", "expected 9 values in frame 2, found 11");
-    CHECK_ERROR(replace(good, "1 2 3 30", "1 2 x 30"), "19:5", "expected a number (value 3 of 9 in frame 1), found 'x'");
+    CHECK_ERROR(replace(good, "0 0 0 0 0 0 0 0 0", "0 0 0 0 0 0 0 0"), "20:16",
+                "expected 9 values in frame 2, found 8");
+    CHECK_ERROR(replace(good, "0 0 0 0 0 0 0 0 0", "0 0 0 0 0 0 0 0 0 0 0"), "20:19",
+                "expected 9 values in frame 2, found 11");
+    CHECK_ERROR(replace(good, "1 2 3 30", "1 2 x 30"), "19:5",
+                "expected a number (value 3 of 9 in frame 1), found 'x'");
     CHECK_ERROR(replace(good, "1 2 3 30", "1 2 nan 30"), "19:5", "finite");
     CHECK_ERROR(replace(good, "1 2 3 30", "1 2 -inf 30"), "19:5", "finite");
     CHECK_ERROR(replace(good, "1 2 3 30", "1 2 1e400 30"), "19:5", "finite");
@@ -386,14 +393,21 @@ TEST_CASE("bvh malformed corpus files: truncated, mutated, never a crash") {
         for (int i = 0; i < edits; ++i) {
             std::size_t at = rng() % m.size();
             switch (rng() % 3) {
-                case 0: m[at] = junk[rng() % sizeof junk]; break;
-                case 1: m.erase(at, 1 + rng() % 40); break;
-                default: m.insert(at, 1, junk[rng() % sizeof junk]); break;
+                case 0:
+                    m[at] = junk[rng() % sizeof junk];
+                    break;
+                case 1:
+                    m.erase(at, 1 + rng() % 40);
+                    break;
+                default:
+                    m.insert(at, 1, junk[rng() % sizeof junk]);
+                    break;
             }
         }
         try {
             auto r = parse_bvh(m, "m.bvh");
-            CHECK(r.motion.values.size() == static_cast<std::size_t>(r.motion.frames) * r.motion.skeleton.channel_count());
+            CHECK(r.motion.values.size() ==
+                  static_cast<std::size_t>(r.motion.frames) * r.motion.skeleton.channel_count());
         } catch (const InputError& e) {
             ++errors;
             CHECK(e.line() > 0);
@@ -463,9 +477,31 @@ TEST_CASE("bvh writer: fixed-decimal numbers equal printf") {
             FAIL_CHECK(x << " with " << d << " decimals: " << got << " != " << buf);
         }
     };
-    const double specials[] = {0.0, -0.0, 0.5, 1.5, 2.5, -2.5, 0.125, 0.0000005, 0.0000015, 1e-7, -1e-7,
-                               0.1234565, 999999.9999995, 1e11, 1e12, 123456789012.345678, 1e15, 1e17, 1e20,
-                               1.7976931348623157e308, -4.9e-324, 9007199254740993.0, 0.045, 1.005, 2.675};
+    const double specials[] = {0.0,
+                               -0.0,
+                               0.5,
+                               1.5,
+                               2.5,
+                               -2.5,
+                               0.125,
+                               0.0000005,
+                               0.0000015,
+                               1e-7,
+                               -1e-7,
+                               0.1234565,
+                               999999.9999995,
+                               1e11,
+                               1e12,
+                               123456789012.345678,
+                               1e15,
+                               1e17,
+                               1e20,
+                               1.7976931348623157e308,
+                               -4.9e-324,
+                               9007199254740993.0,
+                               0.045,
+                               1.005,
+                               2.675};
     for (int d = 0; d <= 17; ++d)
         for (double x : specials) check(x, d);
     for (int i = 0; i < 200000; ++i) {
@@ -686,7 +722,8 @@ TEST_CASE("bvh round trip of every corpus file") {
             CHECK(y.end_site == x.end_site);
             CHECK(y.channels == x.channels);
             CHECK(y.first_channel == x.first_channel);
-            for (int k = 0; k < 3; ++k) CHECK(std::fabs(y.offset[k] - x.offset[k]) <= 5e-7 + 1e-15 * std::fabs(x.offset[k]));
+            for (int k = 0; k < 3; ++k)
+                CHECK(std::fabs(y.offset[k] - x.offset[k]) <= 5e-7 + 1e-15 * std::fabs(x.offset[k]));
         }
         CHECK(b.frames == a.frames);
         CHECK(std::fabs(b.frame_time_s - a.frame_time_s) <= 1e-9 * a.frame_time_s);
@@ -719,7 +756,7 @@ TEST_CASE("bvh bench helper") {
     auto walk = read_bvh(corpus("pymo_walk.bvh")).motion;
     CHECK(std::equal(walk.values.begin(), walk.values.end(), back.motion.values.begin()));
     MESSAGE("bench (15000 frames): parse " << r.read_mb_s << " MB/s, format " << r.write_mb_s << " MB/s, read_bvh "
-                                          << r.read_file_mb_s << " MB/s, write_bvh " << r.write_file_mb_s << " MB/s");
+                                           << r.read_file_mb_s << " MB/s, write_bvh " << r.write_file_mb_s << " MB/s");
 }
 
 TEST_CASE("bvh reader: numbers are correctly rounded (equal strtod)") {
@@ -740,6 +777,7 @@ TEST_CASE("bvh reader: numbers are correctly rounded (equal strtod)") {
         }
         auto r = parse_bvh(text + line + "\n", "t.bvh");
         REQUIRE(r.motion.values.size() == 9);
-        for (int k = 0; k < 9; ++k) CHECK_MESSAGE(r.motion.values[static_cast<std::size_t>(k)] == expected[static_cast<std::size_t>(k)], line);
+        for (int k = 0; k < 9; ++k)
+            CHECK_MESSAGE(r.motion.values[static_cast<std::size_t>(k)] == expected[static_cast<std::size_t>(k)], line);
     }
 }

@@ -25,8 +25,14 @@ int count_lines(const std::string& s) {
 }  // namespace
 
 TEST_CASE("cli: --help on every subcommand") {
-    for (std::vector<std::string> sub : {std::vector<std::string>{"info"}, {"convert"}, {"bench"}, {"anybody"},
-                                         {"anybody", "cut"}, {"anybody", "run"}, {"anybody", "results"}, {"render"},
+    for (std::vector<std::string> sub : {std::vector<std::string>{"info"},
+                                         {"convert"},
+                                         {"bench"},
+                                         {"anybody"},
+                                         {"anybody", "cut"},
+                                         {"anybody", "run"},
+                                         {"anybody", "results"},
+                                         {"render"},
                                          {"bench", "render"}}) {
         std::vector<std::string> argv{testutil::exe()};
         argv.insert(argv.end(), sub.begin(), sub.end());
@@ -45,7 +51,8 @@ TEST_CASE("cli: --help on every subcommand") {
 TEST_CASE("cli: info names format, frames, duration, rate, hands, joints and reconstructions") {
     auto r = run({testutil::exe(), "info", kPinchLz});
     REQUIRE(r.exit_code == 0);
-    for (const char* s : {"formatVersion 2", "frames:     133", "duration:", "frame rate:", "hands:", "joints:", "arm:"})
+    for (const char* s :
+         {"formatVersion 2", "frames:     133", "duration:", "frame rate:", "hands:", "joints:", "arm:"})
         CHECK(r.out.find(s) != std::string::npos);
     r = run({testutil::exe(), "info", testutil::data("corpus/leap/grab.json.lz")});
     REQUIRE(r.exit_code == 0);

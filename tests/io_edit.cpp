@@ -11,12 +11,12 @@
 
 #include <doctest/doctest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace rosemotion;
 namespace fs = std::filesystem;
@@ -122,7 +122,8 @@ TEST_CASE("edit file: every command is journaled, reopening replays it with its 
     CHECK(g->warnings().empty());
     CHECK(g->session().state() == state);
     REQUIRE(g->session().history().done_count() == static_cast<int>(labels.size()));
-    for (std::size_t i = 0; i < labels.size(); ++i) CHECK(g->session().history().done(static_cast<int>(i)).label() == labels[i]);
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        CHECK(g->session().history().done(static_cast<int>(i)).label() == labels[i]);
     CHECK(g->session().can_redo());
     g->session().redo();
     CHECK(g->session().state().settings.reference == ReferenceMode::AnyBodyHorizontal);
@@ -184,7 +185,8 @@ TEST_CASE("edit file: after kill -9 the reopened edit has every command that ret
             try {
                 // Both modes that flush: before returning, and on the flusher thread.
                 JournalSync sync = round % 2 ? JournalSync::Background : JournalSync::Data;
-                auto f = EditFile::open_with_source(path, timeline, EditSourceRef{}, EditOpenOptions{false, sync, no_merge()});
+                auto f = EditFile::open_with_source(path, timeline, EditSourceRef{},
+                                                    EditOpenOptions{false, sync, no_merge()});
                 std::mt19937 rng(seed);
                 for (int i = 1; i <= 100000; ++i) {
                     random_step(f->session(), rng);
@@ -208,8 +210,8 @@ TEST_CASE("edit file: after kill -9 the reopened edit has every command that ret
         REQUIRE(WIFSIGNALED(status));
         INFO("round " << round << ": " << acked << " commands acknowledged");
 
-        auto f = EditFile::open(path, [&](const std::string&) { return timeline; },
-                                EditOpenOptions{false, JournalSync::Data, no_merge()});
+        auto f = EditFile::open(
+            path, [&](const std::string&) { return timeline; }, EditOpenOptions{false, JournalSync::Data, no_merge()});
         const int journaled = EditFile::read_header(path).journal_lines;
         // Each step is one journal line; at most one more than acknowledged
         // (written, killed before the acknowledgement).
@@ -273,8 +275,10 @@ TEST_CASE("edit file: a bad line, a newer version and a foreign file are refused
         CHECK(std::string(e.what()).find("mid.rmedit:2") != std::string::npos);
     }
     // A command that does not apply.
-    write_file_atomic(dir + "/na.rmedit", text.substr(0, second) + R"({"op":"cut","clip":3,"first":0,"last":1})" "\n");
-    CHECK_THROWS_WITH_AS(EditFile::open(dir + "/na.rmedit", load_timeline), doctest::Contains("na.rmedit:2"), InputError);
+    write_file_atomic(dir + "/na.rmedit", text.substr(0, second) + R"({"op":"cut","clip":3,"first":0,"last":1})"
+                                                                   "\n");
+    CHECK_THROWS_WITH_AS(EditFile::open(dir + "/na.rmedit", load_timeline), doctest::Contains("na.rmedit:2"),
+                         InputError);
 
     // Version 2: "written by a newer version".
     std::string newer = text;
@@ -283,7 +287,8 @@ TEST_CASE("edit file: a bad line, a newer version and a foreign file are refused
     newer.replace(v, 11, "\"version\":2");
     write_file_atomic(dir + "/newer.rmedit", newer);
     CHECK_THROWS_WITH_AS(EditFile::open(dir + "/newer.rmedit", load_timeline),
-                         doctest::Contains("written by a newer version of rosemotion (edit format version 2"), InputError);
+                         doctest::Contains("written by a newer version of rosemotion (edit format version 2"),
+                         InputError);
     CHECK_THROWS_WITH_AS(EditFile::read_header(dir + "/newer.rmedit"), doctest::Contains("newer version"), InputError);
 
     // Not an edit file at all.
@@ -305,13 +310,15 @@ TEST_CASE("edit file: a changed source is an error unless accepted, then a warni
     auto never = [](const std::string&) -> std::shared_ptr<const FrameTimeline> {
         throw std::logic_error("the source must not be loaded when its hash is wrong");
     };
-    CHECK_THROWS_WITH_AS(EditFile::open(path, never), doctest::Contains("has changed since the edit was made"), InputError);
+    CHECK_THROWS_WITH_AS(EditFile::open(path, never), doctest::Contains("has changed since the edit was made"),
+                         InputError);
     // Accepted: a warning, and the edit opens on what the loader gives (here
     // the original recording's frames, which the edit's segments fit).
     auto original = load_timeline(testutil::data("corpus/leap/grab.json.lz"));
     EditOpenOptions accept;
     accept.accept_changed_source = true;
-    auto f = EditFile::open(path, [&](const std::string&) { return original; }, accept);
+    auto f = EditFile::open(
+        path, [&](const std::string&) { return original; }, accept);
     REQUIRE(f->warnings().size() == 1);
     CHECK(f->warnings()[0].find("warning: its source") != std::string::npos);
     CHECK(f->session().clip().frames() == original->frame_count() - 5);

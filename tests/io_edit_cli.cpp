@@ -153,8 +153,7 @@ TEST_CASE("edit cli: convert --to anybody of an edit equals the source cut to th
         CHECK(data_lines(e) == data_lines(s));
         CHECK(data_lines(e).size() > 100);
         // The trimmed clip: the same frames; lengths and the arm estimate from its own first frame.
-        if (name == "FingerLength.any")
-            CHECK(data_lines(read_file(dir + "/t/" + name)) != data_lines(e));
+        if (name == "FingerLength.any") CHECK(data_lines(read_file(dir + "/t/" + name)) != data_lines(e));
         if (name == "Finger2.any") CHECK(data_lines(read_file(dir + "/t/" + name)) == data_lines(e));
     }
 }
@@ -185,13 +184,15 @@ TEST_CASE("edit cli: render --frame of an edit draws the clip's frame") {
     char t[32];
     std::snprintf(t, sizeof t, "(%.3f s)", (take.frames[7].timestamp_us - take.frames[0].timestamp_us) * 1e-6);
     CHECK(r.out.find(t) != std::string::npos);
-    auto s = run({testutil::exe(), "render", f.source, "--out", f.dir + "/s.png", "--frame", std::to_string(f.frames[7] + 1)});
+    auto s = run(
+        {testutil::exe(), "render", f.source, "--out", f.dir + "/s.png", "--frame", std::to_string(f.frames[7] + 1)});
     REQUIRE(s.exit_code == 0);
     CHECK(read_file(f.dir + "/e.png") == read_file(f.dir + "/s.png"));
     auto one = run({testutil::exe(), "render", f.source, "--out", f.dir + "/o.png", "--frame", "8"});
     REQUIRE(one.exit_code == 0);
     CHECK(read_file(f.dir + "/e.png") != read_file(f.dir + "/o.png"));  // not the source's frame 8
-    r = run({testutil::exe(), "render", f.edit, "--out", f.dir + "/x.png", "--frame", std::to_string(f.frames.size() + 1)});
+    r = run(
+        {testutil::exe(), "render", f.edit, "--out", f.dir + "/x.png", "--frame", std::to_string(f.frames.size() + 1)});
     CHECK(r.exit_code == 2);
 }
 

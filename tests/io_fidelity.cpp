@@ -76,7 +76,8 @@ TEST_CASE("fidelity: every failure of the command line reads 'rosemotion: error:
         CAPTURE(line);
         CAPTURE(r.err);
         CHECK(r.exit_code == c.status);
-        const bool form = r.err.rfind("rosemotion: error: ", 0) == 0 && r.err.find("rosemotion render:") == std::string::npos &&
+        const bool form = r.err.rfind("rosemotion: error: ", 0) == 0 &&
+                          r.err.find("rosemotion render:") == std::string::npos &&
                           r.err.find("rosemotion convert:") == std::string::npos;
         CHECK(form);
         good += form && r.exit_code == c.status;
@@ -108,7 +109,8 @@ TEST_CASE("fidelity: 'End Site<anything>' is read as End Site with a located war
     const std::size_t at = odd.find("End Site4");
     const int line = 1 + static_cast<int>(std::count(odd.begin(), odd.begin() + static_cast<long>(at), '\n'));
     CHECK(b.warnings[0].rfind("cmu-site4.bvh:" + std::to_string(line) + ": 'End Site4' read as 'End Site'", 0) == 0);
-    std::printf("End Site4: %d end sites read, %zu warnings, first: %s\n", ends, b.warnings.size(), b.warnings[0].c_str());
+    std::printf("End Site4: %d end sites read, %zu warnings, first: %s\n", ends, b.warnings.size(),
+                b.warnings[0].c_str());
     // Still refused: "End Sight", "End" alone.
     CHECK_THROWS_AS(rosemotion::parse_bvh(replace_all(text, "End Site", "End Sight"), "x.bvh"), rosemotion::InputError);
     // The command line prints the warning and converts.
@@ -134,7 +136,8 @@ TEST_CASE("fidelity: convert --range gives the frames of the whole conversion (=
         r = run({testutil::exe(), "convert", in, ranged, "--to", "anybody", "--range", "40:60"});
         REQUIRE_MESSAGE(r.exit_code == 0, r.err);
         int vectors = 0, equal = 0;
-        for (const char* f : {"Finger1.any", "Finger2.any", "Finger5.any", "Wrist.any", "Elbow.any", "TimeSeries.any"}) {
+        for (const char* f :
+             {"Finger1.any", "Finger2.any", "Finger5.any", "Wrist.any", "Elbow.any", "TimeSeries.any"}) {
             const auto a = rosemotion::read_anyscript(cut + "/" + f);
             const auto b = rosemotion::read_anyscript(ranged + "/" + f);
             for (const rosemotion::AnyItem* v : a.vectors()) {
@@ -146,8 +149,10 @@ TEST_CASE("fidelity: convert --range gives the frames of the whole conversion (=
             }
         }
         // FingerLength.any: lengths of the first accepted frame in both.
-        CHECK(rosemotion::read_file(cut + "/FingerLength.any").substr(rosemotion::read_file(cut + "/FingerLength.any").find("DesignVar")) ==
-              rosemotion::read_file(ranged + "/FingerLength.any").substr(rosemotion::read_file(ranged + "/FingerLength.any").find("DesignVar")));
+        CHECK(rosemotion::read_file(cut + "/FingerLength.any")
+                  .substr(rosemotion::read_file(cut + "/FingerLength.any").find("DesignVar")) ==
+              rosemotion::read_file(ranged + "/FingerLength.any")
+                  .substr(rosemotion::read_file(ranged + "/FingerLength.any").find("DesignVar")));
         std::printf("%s: convert --range 40:60 vs anybody cut --range 40:60 of the whole: %d of %d vectors equal\n",
                     in.substr(in.rfind('/') + 1).c_str(), equal, vectors);
         // The CSV of the range: frames 1..21, the angles of frames 40..60 of the whole table.
@@ -207,8 +212,10 @@ TEST_CASE("fidelity: without arm data the wrist and elbow are not measured by de
     CHECK(empty == 2 * 133);
     // Finger rows are the same in both tables.
     CHECK(n.find(",RightHandIndex2,") != std::string::npos);
-    std::printf("pinch-57fps (no arm data): default CSV leaves %d elbow/wrist rows empty; with --arm-estimate identity "
-                "the wrist angles reach %d deg\n", empty, wrist_max);
+    std::printf(
+        "pinch-57fps (no arm data): default CSV leaves %d elbow/wrist rows empty; with --arm-estimate identity "
+        "the wrist angles reach %d deg\n",
+        empty, wrist_max);
 }
 
 TEST_CASE("fidelity: info says which hands of a BVH have fingers, --hand on a BVH is never ignored") {
@@ -217,18 +224,22 @@ TEST_CASE("fidelity: info says which hands of a BVH have fingers, --hand on a BV
         std::vector<std::string> says;
     };
     const std::vector<Case> cases = {
-        {"rokoko_jesse_dance.bvh", {"left hand (LeftHand) with 5 fingers", "right hand (RightHand) with 5 fingers", "body skeleton"}},
-        {"mixamo_20tab_freebvh.bvh", {"left hand (mixamorig:LeftHand) with 5 fingers", "right hand (mixamorig:RightHand) with 5 fingers"}},
+        {"rokoko_jesse_dance.bvh",
+         {"left hand (LeftHand) with 5 fingers", "right hand (RightHand) with 5 fingers", "body skeleton"}},
+        {"mixamo_20tab_freebvh.bvh",
+         {"left hand (mixamorig:LeftHand) with 5 fingers", "right hand (mixamorig:RightHand) with 5 fingers"}},
         {"pymo_walk.bvh", {"left hand (LeftHand) with 1 finger", "right hand (RightHand) with 1 finger"}},
         {"cmu_01_01_mb.bvh", {"left hand (LeftHand) with 2 fingers", "right hand (RightHand)"}},
         {"leapmotion_air_hand1.bvh", {"right hand (rHand) with 5 fingers"}},
         {"odd_sl_shy_trailing_lines.bvh", {"left hand (lHand) with no fingers"}},
-        {"odd_animutils_frametime_18digits.bvh", {"right hand (R_hand_jnt) with 5 fingers", "left hand (L_hand_jnt) with 5 fingers"}},
+        {"odd_animutils_frametime_18digits.bvh",
+         {"right hand (R_hand_jnt) with 5 fingers", "left hand (L_hand_jnt) with 5 fingers"}},
     };
     for (const Case& c : cases) {
         auto r = run({testutil::exe(), "info", testutil::data(std::string("corpus/bvh/") + c.file)});
         REQUIRE(r.exit_code == 0);
-        const std::string line = r.out.substr(r.out.find("hands:"), r.out.find('\n', r.out.find("hands:")) - r.out.find("hands:"));
+        const std::string line =
+            r.out.substr(r.out.find("hands:"), r.out.find('\n', r.out.find("hands:")) - r.out.find("hands:"));
         std::printf("%s: %s\n", c.file, line.c_str());
         CHECK(line.find("(27-node hand skeleton)") == std::string::npos);
         for (const std::string& s : c.says) CHECK_MESSAGE(line.find(s) != std::string::npos, c.file << ": " << s);
@@ -245,7 +256,8 @@ TEST_CASE("fidelity: info says which hands of a BVH have fingers, --hand on a BV
     r = run({testutil::exe(), "convert", dir + "/h.bvh", dir + "/l.csv", "--hand", "left"});
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("--hand left: not the 27-node left hand skeleton") != std::string::npos);
-    r = run({testutil::exe(), "convert", testutil::data("corpus/bvh/rokoko_jesse_dance.bvh"), dir + "/b.csv", "--hand", "left"});
+    r = run({testutil::exe(), "convert", testutil::data("corpus/bvh/rokoko_jesse_dance.bvh"), dir + "/b.csv", "--hand",
+             "left"});
     CHECK(r.exit_code == 2);
     CHECK(!fs::exists(dir + "/b.csv"));
     std::printf("--hand left on rokoko: %s", r.err.c_str());

@@ -10,13 +10,13 @@
 #include "formats/bvh/bvh_reader.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/gltf/gltf.hpp"
+#include "formats/leap/leap_recording.hpp"
 #include "solve/solver.hpp"
 #include "util/io_util.hpp"
-#include "formats/leap/leap_recording.hpp"
 
 #include <doctest/doctest.h>
-#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -49,8 +49,8 @@ tinygltf::Model load_glb(const std::string& bytes) {
     tinygltf::TinyGLTF loader;
     tinygltf::Model model;
     std::string err, warn;
-    const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                static_cast<unsigned>(bytes.size()));
+    const bool ok = loader.LoadBinaryFromMemory(
+        &model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()), static_cast<unsigned>(bytes.size()));
     INFO("tinygltf: " << err << warn);
     REQUIRE(ok);
     CHECK(warn.empty());
@@ -94,7 +94,8 @@ template <class T>
 std::vector<double> read_accessor(const tinygltf::Model& m, const tinygltf::Accessor& a) {
     const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
     const auto& buf = m.buffers[static_cast<std::size_t>(v.buffer)].data;
-    const std::size_t comps = static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
+    const std::size_t comps =
+        static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
     std::vector<double> out(a.count * comps);
     REQUIRE(v.byteOffset + a.byteOffset + out.size() * sizeof(T) <= buf.size());
     REQUIRE(a.byteOffset + out.size() * sizeof(T) <= v.byteLength);
@@ -109,11 +110,17 @@ std::vector<double> read_accessor(const tinygltf::Model& m, const tinygltf::Acce
 std::vector<double> accessor_values(const tinygltf::Model& m, int index) {
     const tinygltf::Accessor& a = m.accessors[static_cast<std::size_t>(index)];
     switch (a.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return read_accessor<float>(m, a);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return read_accessor<std::uint8_t>(m, a);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return read_accessor<std::uint16_t>(m, a);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return read_accessor<std::uint32_t>(m, a);
-    default: FAIL("unexpected component type " << a.componentType); return {};
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return read_accessor<float>(m, a);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return read_accessor<std::uint8_t>(m, a);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return read_accessor<std::uint16_t>(m, a);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+            return read_accessor<std::uint32_t>(m, a);
+        default:
+            FAIL("unexpected component type " << a.componentType);
+            return {};
     }
 }
 
@@ -130,7 +137,8 @@ RuleReport check_rules(const tinygltf::Model& m, int joint_count) {
     for (std::size_t i = 0; i < m.accessors.size(); ++i) {
         const auto& a = m.accessors[i];
         CAPTURE(i);
-        const std::size_t comps = static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
+        const std::size_t comps =
+            static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
         REQUIRE(a.minValues.size() == comps);
         REQUIRE(a.maxValues.size() == comps);
         const auto v = accessor_values(m, static_cast<int>(i));
@@ -191,16 +199,19 @@ RuleReport check_rules(const tinygltf::Model& m, int joint_count) {
         for (const auto& c : anim.channels) {
             CHECK(targets.insert({c.target_node, c.target_path}).second);
             CHECK(c.target_node < joint_count);
-            const auto& out = m.accessors[static_cast<std::size_t>(anim.samplers[static_cast<std::size_t>(c.sampler)].output)];
+            const auto& out =
+                m.accessors[static_cast<std::size_t>(anim.samplers[static_cast<std::size_t>(c.sampler)].output)];
             CHECK(out.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT);
             if (c.target_path == "rotation") {
                 ++rep.rotation_channels;
                 CHECK(out.type == TINYGLTF_TYPE_VEC4);
                 const auto q = accessor_values(m, anim.samplers[static_cast<std::size_t>(c.sampler)].output);
                 for (std::size_t k = 0; k < q.size(); k += 4) {
-                    const double len = std::sqrt(q[k] * q[k] + q[k + 1] * q[k + 1] + q[k + 2] * q[k + 2] + q[k + 3] * q[k + 3]);
+                    const double len =
+                        std::sqrt(q[k] * q[k] + q[k + 1] * q[k + 1] + q[k + 2] * q[k + 2] + q[k + 3] * q[k + 3]);
                     CHECK(std::abs(len - 1) < 1e-6);
-                    if (k > 0) CHECK(q[k] * q[k - 4] + q[k + 1] * q[k - 3] + q[k + 2] * q[k - 2] + q[k + 3] * q[k - 1] >= 0);
+                    if (k > 0)
+                        CHECK(q[k] * q[k - 4] + q[k + 1] * q[k - 3] + q[k + 2] * q[k - 2] + q[k + 3] * q[k - 1] >= 0);
                 }
             } else {
                 CHECK(c.target_path == "translation");
@@ -238,10 +249,12 @@ RuleReport check_rules(const tinygltf::Model& m, int joint_count) {
             CHECK(parent_count[i] == 0);
             for (const auto& prim : m.meshes[static_cast<std::size_t>(n.mesh)].primitives) {
                 CHECK(prim.mode == TINYGLTF_MODE_TRIANGLES);
-                for (const char* attr : {"POSITION", "NORMAL", "JOINTS_0", "WEIGHTS_0"}) REQUIRE(prim.attributes.count(attr));
+                for (const char* attr : {"POSITION", "NORMAL", "JOINTS_0", "WEIGHTS_0"})
+                    REQUIRE(prim.attributes.count(attr));
                 const auto nrm = accessor_values(m, prim.attributes.at("NORMAL"));
                 for (std::size_t k = 0; k < nrm.size(); k += 3)
-                    CHECK(std::abs(std::sqrt(nrm[k] * nrm[k] + nrm[k + 1] * nrm[k + 1] + nrm[k + 2] * nrm[k + 2]) - 1) < 1e-6);
+                    CHECK(std::abs(std::sqrt(nrm[k] * nrm[k] + nrm[k + 1] * nrm[k + 1] + nrm[k + 2] * nrm[k + 2]) - 1) <
+                          1e-6);
                 const auto w = accessor_values(m, prim.attributes.at("WEIGHTS_0"));
                 const auto j = accessor_values(m, prim.attributes.at("JOINTS_0"));
                 REQUIRE(w.size() == j.size());
@@ -255,10 +268,11 @@ RuleReport check_rules(const tinygltf::Model& m, int joint_count) {
                     CHECK(std::abs(sum - 1.0f) <= 4 * 2e-7f);
                 }
                 for (const auto& [name, acc] : prim.attributes)
-                    CHECK(m.bufferViews[static_cast<std::size_t>(m.accessors[static_cast<std::size_t>(acc)].bufferView)].target ==
-                          TINYGLTF_TARGET_ARRAY_BUFFER);
-                CHECK(m.bufferViews[static_cast<std::size_t>(m.accessors[static_cast<std::size_t>(prim.indices)].bufferView)].target ==
-                      TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+                    CHECK(m.bufferViews[static_cast<std::size_t>(m.accessors[static_cast<std::size_t>(acc)].bufferView)]
+                              .target == TINYGLTF_TARGET_ARRAY_BUFFER);
+                CHECK(m.bufferViews[static_cast<std::size_t>(
+                                        m.accessors[static_cast<std::size_t>(prim.indices)].bufferView)]
+                          .target == TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
             }
         }
         CHECK(mesh_nodes == 1);
@@ -310,7 +324,9 @@ TEST_CASE("gltf: a solved take as GLB follows docs/gltf.md 3-7 (skinned and skel
             CHECK(rep.translation_channels == pos);
             CHECK(rot == (ch == BvhChannels::Rotation ? 22 : 27));
             CHECK(pos == (ch == BvhChannels::Rotation ? 1 : 27));
-            for (int j = 0; j < info.joints; ++j) CHECK(model.nodes[static_cast<std::size_t>(j)].name == m.skeleton.joints[static_cast<std::size_t>(j)].name);
+            for (int j = 0; j < info.joints; ++j)
+                CHECK(model.nodes[static_cast<std::size_t>(j)].name ==
+                      m.skeleton.joints[static_cast<std::size_t>(j)].name);
             CHECK(model.nodes.size() == static_cast<std::size_t>(info.nodes));
             CHECK(info.nodes == info.joints + (skeleton_only ? 0 : 1));
             if (!skeleton_only) {
@@ -414,7 +430,8 @@ TEST_CASE("gltf: node names are safe for three.js and unique") {
         sk.joints.push_back(j);
     }
     const auto names = gltf_joint_names(sk);
-    const std::vector<std::string> want = {"mixamorig_Hips", "a_b", "x_y_0_", "with_space", "joint", "dup", "dup_2", "dup_2_2", "ok-name"};
+    const std::vector<std::string> want = {"mixamorig_Hips", "a_b",     "x_y_0_", "with_space", "joint", "dup",
+                                           "dup_2",          "dup_2_2", "ok-name"};
     CHECK(names == want);
     // A corpus file with colons in every name.
     const BvhReadResult mixamo = read_bvh(testutil::data("corpus/bvh/mixamo_20tab_freebvh.bvh"));
@@ -434,11 +451,16 @@ TEST_CASE("gltf: documented unit and up-axis guesses for the corpus BVH files") 
     };
     // The guess picks the unit that makes a body ~1.7 m and a hand ~0.2 m across.
     const Want wants[] = {
-        {"cmu_01_01_mb.bvh", "CMU unit", UpAxis::Y}, {"cmu_3dsmax_jumping_jacks.bvh", "CMU unit", UpAxis::Y},
-        {"mocapbank_crlf.bvh", "cm", UpAxis::Y},      {"mixamo_20tab_freebvh.bvh", "cm", UpAxis::Y},
-        {"rokoko_jesse_dance.bvh", "cm", UpAxis::Y},  {"odd_animutils_frametime_18digits.bvh", "cm", UpAxis::Y},
-        {"odd_sl_run_cr_only.bvh", "in", UpAxis::Y},  {"pymo_walk.bvh", "in", UpAxis::Y},
-        {"fair1_dab.bvh", "in", UpAxis::Z},           {"leapmotion_air_hand1.bvh", "mm", UpAxis::Y},
+        {"cmu_01_01_mb.bvh", "CMU unit", UpAxis::Y},
+        {"cmu_3dsmax_jumping_jacks.bvh", "CMU unit", UpAxis::Y},
+        {"mocapbank_crlf.bvh", "cm", UpAxis::Y},
+        {"mixamo_20tab_freebvh.bvh", "cm", UpAxis::Y},
+        {"rokoko_jesse_dance.bvh", "cm", UpAxis::Y},
+        {"odd_animutils_frametime_18digits.bvh", "cm", UpAxis::Y},
+        {"odd_sl_run_cr_only.bvh", "in", UpAxis::Y},
+        {"pymo_walk.bvh", "in", UpAxis::Y},
+        {"fair1_dab.bvh", "in", UpAxis::Z},
+        {"leapmotion_air_hand1.bvh", "mm", UpAxis::Y},
         {"odd_leapmotion_hello_world_frames_mismatch.bvh", "mm", UpAxis::Y},
     };
     for (const Want& w : wants) {
@@ -506,7 +528,8 @@ void check_mesh(const Skeleton& sk, const std::vector<Vec3>& bind, const TubeMes
         const Vec3 a = mesh.positions[mesh.indices[i]], b = mesh.positions[mesh.indices[i + 1]],
                    c = mesh.positions[mesh.indices[i + 2]];
         const Vec3 fn = cross(b - a, c - a);
-        const Vec3 vn = mesh.normals[mesh.indices[i]] + mesh.normals[mesh.indices[i + 1]] + mesh.normals[mesh.indices[i + 2]];
+        const Vec3 vn =
+            mesh.normals[mesh.indices[i]] + mesh.normals[mesh.indices[i + 1]] + mesh.normals[mesh.indices[i + 2]];
         if (!(dot(fn, vn) > 0)) ++flipped;
     }
     CHECK(inward == 0);
@@ -568,7 +591,8 @@ TEST_CASE("gltf: the generated body mesh: one capsule per bone of a full-body BV
         if (n.find("Spine") != std::string::npos) spine = std::max(spine, t.radius_a);
         if (n.find("Index") != std::string::npos) finger = std::min(finger, t.radius_a);
     }
-    MESSAGE("rokoko_jesse_dance: largest spine radius " << spine << " m, smallest index-finger radius " << finger << " m");
+    MESSAGE("rokoko_jesse_dance: largest spine radius " << spine << " m, smallest index-finger radius " << finger
+                                                        << " m");
     CHECK(spine > 0.06);
     CHECK(finger < 0.012);
 }
@@ -650,5 +674,6 @@ TEST_CASE("cli: convert to .glb and .gltf, options, messages and failures") {
     CHECK(files == std::set<std::string>{"m.glb", "m2.glb", "p.glb", "s.bin", "s.gltf"});
 
     r = run({testutil::exe(), "convert", "--help"});
-    for (const char* s : {".glb", ".gltf", "--skeleton-only", "--unit-scale", "--up"}) CHECK(r.out.find(s) != std::string::npos);
+    for (const char* s : {".glb", ".gltf", "--skeleton-only", "--unit-scale", "--up"})
+        CHECK(r.out.find(s) != std::string::npos);
 }

@@ -59,7 +59,8 @@ TEST_CASE("input: a Leap recording, a BVH by name or by content, and a take each
     CHECK(sniffed.bvh->motion.frames == bvh.bvh->motion.frames);
     CHECK(sniffed.bvh->motion.skeleton.joints.size() == bvh.bvh->motion.skeleton.joints.size());
     CHECK(sniff_input("HIERARCHY\nROOT x", "a.json") == InputKind::Bvh);
-    CHECK(sniff_input("[{\"id\": 1}]", "motion.BVH") == InputKind::Bvh);  // the name says so (the reader then refuses it)
+    CHECK(sniff_input("[{\"id\": 1}]", "motion.BVH") ==
+          InputKind::Bvh);  // the name says so (the reader then refuses it)
     CHECK(sniff_input("[{\"id\": 1}]", "motion.json") == InputKind::LeapRecording);
 
     // A take written from the recording: metadata and recovery beside the frames.

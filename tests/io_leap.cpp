@@ -3,11 +3,11 @@
 // hands in both basis conventions) and located errors.
 #include "test_util.hpp"
 
-#include "util/error.hpp"
-#include "solve/solver.hpp"
-#include "util/io_util.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "formats/leap/lzstring.hpp"
+#include "solve/solver.hpp"
+#include "util/error.hpp"
+#include "util/io_util.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -213,7 +213,9 @@ TEST_CASE("hand ids that change, pointables in any order, frames with no hand") 
         std::shuffle(f["pointables"].begin(), f["pointables"].end(), rng);
         out.push_back(f);
         if (i % 10 == 5) {  // an empty frame in between
-            json empty = {{"id", 0}, {"timestamp", f["timestamp"].get<std::int64_t>() + 1}, {"hands", json::array()},
+            json empty = {{"id", 0},
+                          {"timestamp", f["timestamp"].get<std::int64_t>() + 1},
+                          {"hands", json::array()},
                           {"pointables", json::array()}};
             out.push_back(empty);
         }

@@ -38,12 +38,16 @@ bool looks_like_json_object(const std::string& s) {
     for (std::size_t i = 0; i < s.size(); ++i) {
         char c = s[i];
         if (in_str) {
-            if (c == '\\') ++i;
-            else if (c == '"') in_str = false;
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                in_str = false;
             continue;
         }
-        if (c == '"') in_str = true;
-        else if (c == '{' || c == '[') ++depth;
+        if (c == '"')
+            in_str = true;
+        else if (c == '{' || c == '[')
+            ++depth;
         else if (c == '}' || c == ']') {
             if (--depth < 0) return false;
             if (depth == 0 && i + 1 != s.size()) return false;
@@ -73,17 +77,20 @@ void append_utf8(std::string& out, std::uint32_t cp) {
 // Random UTF-8 text: mostly from a small alphabet (so the dictionary gets
 // used), with Latin-1, BMP and astral code points mixed in.
 std::string random_text(std::mt19937& rng, std::size_t n_code_points) {
-    static const std::uint32_t pool[] = {'a', 'b', 'c', ' ', '{', '"', '0', '1', 0xE9, 0xFC, 0x20AC,
-                                         0x4E2D, 0x6587, 0x1F600, 0x1D11E, 0x10FFFF, 0xFFFD, 0x7F, 0};
+    static const std::uint32_t pool[] = {'a',    'b',    'c',    ' ',     '{',     '"',      '0',    '1',  0xE9, 0xFC,
+                                         0x20AC, 0x4E2D, 0x6587, 0x1F600, 0x1D11E, 0x10FFFF, 0xFFFD, 0x7F, 0};
     std::uniform_int_distribution<int> kind(0, 9);
     std::uniform_int_distribution<std::size_t> pick(0, std::size(pool) - 1);
     std::uniform_int_distribution<std::uint32_t> bmp(0x80, 0xD7FF), astral(0x10000, 0x10FFFF);
     std::string s;
     for (std::size_t i = 0; i < n_code_points; ++i) {
         int k = kind(rng);
-        if (k < 7) append_utf8(s, pool[pick(rng)]);
-        else if (k < 9) append_utf8(s, bmp(rng));
-        else append_utf8(s, astral(rng));
+        if (k < 7)
+            append_utf8(s, pool[pick(rng)]);
+        else if (k < 9)
+            append_utf8(s, bmp(rng));
+        else
+            append_utf8(s, astral(rng));
     }
     return s;
 }
@@ -122,8 +129,7 @@ public:
         for (std::size_t i = 0; i < bytes.size(); i += 3) {
             const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
             std::uint32_t v = 0;
-            for (std::size_t k = 0; k < 3; ++k)
-                v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+            for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
             for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? a[(v >> (18 - 6 * k)) & 63] : '=');
         }
         return out;
@@ -141,8 +147,9 @@ TEST_CASE("lzstring: hand-built streams") {
     CHECK(lz_decompress_base64(StreamBuilder().put(0, 2).put('A', 8).put(2, 3).base64()) == "A");
     // A lone surrogate becomes U+FFFD; a pair becomes one 4-byte code point.
     CHECK(lz_decompress_base64(StreamBuilder().put(1, 2).put(0xD800, 16).put(2, 3).base64()) == "\xEF\xBF\xBD");
-    CHECK(lz_decompress_base64(StreamBuilder().put(1, 2).put(0xD83D, 16).put(1, 3).put(0xDE00, 16).put(2, 3).base64()) ==
-          "\xF0\x9F\x98\x80");
+    CHECK(
+        lz_decompress_base64(StreamBuilder().put(1, 2).put(0xD83D, 16).put(1, 3).put(0xDE00, 16).put(2, 3).base64()) ==
+        "\xF0\x9F\x98\x80");
     // "A", then code 4 (= the entry being defined, w + w[0] = "AA"), end.
     CHECK(lz_decompress_base64(StreamBuilder().put(0, 2).put('A', 8).put(4, 3).put(2, 3).base64()) == "AAA");
     // Code 5 is beyond the dictionary (size 4 after the first literal).
@@ -199,11 +206,11 @@ TEST_CASE("lzstring: round trips") {
         "hello hello hello world",
         std::string("nul\0inside", 10),
         "{\"frames\":[[1,2,3],[1,2,3],[1,2,3]],\"metadata\":{\"formatVersion\":2}}",
-        "h\xC3\xA9llo w\xC3\xB6rld \xE2\x82\xAC\xE2\x82\xAC",                  // é ö €€
-        "\xE4\xB8\xAD\xE6\x96\x87\xE4\xB8\xAD\xE6\x96\x87",                      // 中文中文
-        "\xF0\x9F\x98\x80\xF0\x9D\x84\x9E\xF0\x9F\x98\x80 astral",               // 😀𝄞😀
-        "\xF4\x8F\xBF\xBF\xEF\xBF\xBF\xEF\xBF\xBD",                              // U+10FFFF U+FFFF U+FFFD
-        "\xF0\x9F\x98\x80",                                                      // a lone astral char
+        "h\xC3\xA9llo w\xC3\xB6rld \xE2\x82\xAC\xE2\x82\xAC",       // é ö €€
+        "\xE4\xB8\xAD\xE6\x96\x87\xE4\xB8\xAD\xE6\x96\x87",         // 中文中文
+        "\xF0\x9F\x98\x80\xF0\x9D\x84\x9E\xF0\x9F\x98\x80 astral",  // 😀𝄞😀
+        "\xF4\x8F\xBF\xBF\xEF\xBF\xBF\xEF\xBF\xBD",                 // U+10FFFF U+FFFF U+FFFD
+        "\xF0\x9F\x98\x80",                                         // a lone astral char
     };
     for (const auto& s : samples) {
         CAPTURE(s);
@@ -308,9 +315,15 @@ TEST_CASE("lzstring: random and mutated input never crashes") {
         for (int k = 0, n = 1 + i % 4; k < n; ++k) {
             std::size_t p = at(rng) % s.size();
             switch (i % 3) {
-                case 0: s[p] = alphabet[ch64(rng)]; break;
-                case 1: s.erase(p, 1); break;
-                default: s.insert(p, 1, alphabet[ch64(rng)]); break;
+                case 0:
+                    s[p] = alphabet[ch64(rng)];
+                    break;
+                case 1:
+                    s.erase(p, 1);
+                    break;
+                default:
+                    s.insert(p, 1, alphabet[ch64(rng)]);
+                    break;
             }
         }
         (try_decode(s) == Outcome::Decoded ? decoded : rejected)++;

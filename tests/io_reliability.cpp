@@ -18,24 +18,24 @@
 #include "util/io_util.hpp"
 #include "util/text_limits.hpp"
 
-#include <cmath>
 #include <doctest/doctest.h>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <malloc.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstring>
-#include <fcntl.h>
 #include <filesystem>
 #include <functional>
 #include <regex>
-#include <malloc.h>
-#include <time.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace rosemotion;
 using testutil::run;
@@ -160,7 +160,7 @@ const std::string kPinch = testutil::data("corpus/leap/pinch-57fps.json");
 std::string repeated_recording(int times) {
     nlohmann::json doc = nlohmann::json::parse(read_file(kPinch));
     nlohmann::json& frames = doc["frames"];
-    const std::size_t n = frames.size();   // frames[0] is the key row
+    const std::size_t n = frames.size();  // frames[0] is the key row
     const std::int64_t span = frames[n - 1][1].get<std::int64_t>() - frames[1][1].get<std::int64_t>() + 17000;
     for (int t = 1; t < times; ++t)
         for (std::size_t i = 1; i < n; ++i) {
@@ -227,10 +227,11 @@ TEST_CASE("reliability: AnyBody log lines that never close with a semicolon are 
     };
     const std::string small = log_of(2000), big = log_of(20000);
     ConsoleLog log = parse_anybodycon_log(big, "big.log");
-    REQUIRE(log.values.size() == 1);   // the free-text lines are not values; the last is
+    REQUIRE(log.values.size() == 1);  // the free-text lines are not values; the last is
     CHECK(log.values[0].name == "Main.b");
-    check_linear("AnyBody log, unterminated lines", [&] { parse_anybodycon_log(small, "s.log"); },
-                 [&] { parse_anybodycon_log(big, "b.log"); });
+    check_linear(
+        "AnyBody log, unterminated lines", [&] { parse_anybodycon_log(small, "s.log"); },
+        [&] { parse_anybodycon_log(big, "b.log"); });
     // A value left open in braces or a string is a located error.
     CHECK_THROWS_WITH_AS(parse_anybodycon_log("x\nMain.s = \"never closed\nMain.t = 2;\n", "q.log"),
                          doctest::Contains("q.log:2:"), InputError);
@@ -242,7 +243,7 @@ TEST_CASE("reliability: a 2 GB file named .bvh is refused from its first bytes, 
     {
         int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         REQUIRE(fd >= 0);
-        REQUIRE(::ftruncate(fd, off_t{2} << 30) == 0);   // sparse: no disk used
+        REQUIRE(::ftruncate(fd, off_t{2} << 30) == 0);  // sparse: no disk used
         ::close(fd);
     }
     auto r = run({testutil::exe(), "info", path});
@@ -265,7 +266,8 @@ TEST_CASE("reliability: BVH nesting beyond the limit is a located error, the lim
     CAPTURE(r.err);
     CHECK(r.exit_code == 2);
     // ROOT on line 2, each JOINT takes 4 lines: level 257 is on line 2 + 256 * 4.
-    CHECK(has(r.err, "deep.bvh:" + std::to_string(2 + kMaxBvhDepth * 4) + ":1: expected at most 256 nested joint levels"));
+    CHECK(has(r.err,
+              "deep.bvh:" + std::to_string(2 + kMaxBvhDepth * 4) + ":1: expected at most 256 nested joint levels"));
     CHECK(entries(dir) == std::vector<std::string>{"deep.bvh"});
     // kMaxBvhDepth joints (the End Site below them is level 257: the same limit).
     CHECK_THROWS_AS(parse_bvh(deep_bvh(kMaxBvhDepth), "x.bvh"), InputError);
@@ -292,15 +294,17 @@ TEST_CASE("reliability: glTF export is linear in the depth of the skeleton") {
     const Motion small = chain_motion(1000), big = chain_motion(10000);
     GltfFiles f = format_gltf(small, o, {}, nullptr);
     CHECK(!f.glb.empty());
-    check_linear("glTF export, chain skeleton", [&] { format_gltf(small, o, {}, nullptr); },
-                 [&] { format_gltf(big, o, {}, nullptr); });
+    check_linear(
+        "glTF export, chain skeleton", [&] { format_gltf(small, o, {}, nullptr); },
+        [&] { format_gltf(big, o, {}, nullptr); });
     GltfOptions mesh;
     mesh.frame.metres_per_unit = 0.01;
     // (100 and 1,000 joints: the GLB of 3,000 is 47 MB, beyond the 32 MB
     // the allocator keeps, and its fresh pages would be timed too.)
     const Motion small_mesh = chain_motion(100), big_mesh = chain_motion(1000);
-    check_linear("glTF export with mesh, chain skeleton", [&] { format_gltf(small_mesh, mesh, {}, nullptr); },
-                 [&] { format_gltf(big_mesh, mesh, {}, nullptr); });
+    check_linear(
+        "glTF export with mesh, chain skeleton", [&] { format_gltf(small_mesh, mesh, {}, nullptr); },
+        [&] { format_gltf(big_mesh, mesh, {}, nullptr); });
 }
 
 // ---- 2. bounded work: nesting limits and linear readers ------------------------------
@@ -329,7 +333,8 @@ TEST_CASE("reliability: every reader is linear in its input") {
     SUBCASE("BVH frames") {
         const std::string small = bvh_with_frames("cmu_01_01_mb.bvh", 2000),
                           big = bvh_with_frames("cmu_01_01_mb.bvh", 20000);
-        check_linear("BVH reader, frames", [&] { parse_bvh(small, "s.bvh"); }, [&] { parse_bvh(big, "b.bvh"); });
+        check_linear(
+            "BVH reader, frames", [&] { parse_bvh(small, "s.bvh"); }, [&] { parse_bvh(big, "b.bvh"); });
     }
     SUBCASE("BVH joints") {
         Motion wide;
@@ -338,7 +343,7 @@ TEST_CASE("reliability: every reader is linear in its input") {
             for (int i = 1; i < joints; ++i) {
                 Joint j;
                 j.name = "w" + std::to_string(i);
-                j.parent = i % 50 == 0 ? 0 : i - 1;   // 50-long arms off the root
+                j.parent = i % 50 == 0 ? 0 : i - 1;  // 50-long arms off the root
                 j.offset = {1, 0, 0};
                 j.channels = {Channel::Xrotation};
                 m.skeleton.joints.push_back(std::move(j));
@@ -348,12 +353,14 @@ TEST_CASE("reliability: every reader is linear in its input") {
             return format_bvh(m);
         };
         const std::string small = wide_bvh(2000), big = wide_bvh(20000);
-        check_linear("BVH reader, joints", [&] { parse_bvh(small, "s.bvh"); }, [&] { parse_bvh(big, "b.bvh"); });
+        check_linear(
+            "BVH reader, joints", [&] { parse_bvh(small, "s.bvh"); }, [&] { parse_bvh(big, "b.bvh"); });
     }
     SUBCASE("Leap JSON") {
         const std::string small = repeated_recording(1), big = repeated_recording(10);
-        check_linear("Leap JSON reader", [&] { parse_leap_recording(small, "s.json"); },
-                     [&] { parse_leap_recording(big, "b.json"); });
+        check_linear(
+            "Leap JSON reader", [&] { parse_leap_recording(small, "s.json"); },
+            [&] { parse_leap_recording(big, "b.json"); });
     }
     SUBCASE("lz-string") {
         // Distinct content at both sizes (a repeated text would compress to
@@ -397,18 +404,21 @@ TEST_CASE("reliability: every reader is linear in its input") {
             return read_file(path);
         };
         const std::string small = take_bytes(10, dir + "/s.take"), big = take_bytes(100, dir + "/b.take");
-        check_linear("take reader", [&] { parse_take_file(small, "s.take"); }, [&] { parse_take_file(big, "b.take"); });
+        check_linear(
+            "take reader", [&] { parse_take_file(small, "s.take"); }, [&] { parse_take_file(big, "b.take"); });
     }
     SUBCASE("AnyScript") {
         auto any = [](int n) {
             std::string s = "AnyVector v = {";
             for (int i = 0; i < n; ++i) s += (i ? ", " : "") + std::to_string(i * 0.25);
             s += "};\n";
-            for (int i = 0; i < n / 10; ++i) s += "AnyVar x" + std::to_string(i) + " = " + std::to_string(i) + "; // c\n";
+            for (int i = 0; i < n / 10; ++i)
+                s += "AnyVar x" + std::to_string(i) + " = " + std::to_string(i) + "; // c\n";
             return s;
         };
         const std::string small = any(20000), big = any(200000);
-        check_linear("AnyScript reader", [&] { parse_anyscript(small, "s.any"); }, [&] { parse_anyscript(big, "b.any"); });
+        check_linear(
+            "AnyScript reader", [&] { parse_anyscript(small, "s.any"); }, [&] { parse_anyscript(big, "b.any"); });
     }
     SUBCASE("AnyBody log") {
         auto log = [](int n) {
@@ -416,19 +426,21 @@ TEST_CASE("reliability: every reader is linear in its input") {
             for (int i = 0; i < n; ++i)
                 s += "Main.S.Output.v" + std::to_string(i) + " = {{" + std::to_string(i) + ", 2.0}, {3.0, 4.5}};\n";
             s += "Main.long = {";
-            for (int i = 0; i < n; ++i) s += (i ? ",\n" : "") + std::to_string(i);   // one value over n lines
+            for (int i = 0; i < n; ++i) s += (i ? ",\n" : "") + std::to_string(i);  // one value over n lines
             return s + "};\n";
         };
         const std::string small = log(2000), big = log(20000);
-        check_linear("AnyBody log reader", [&] { parse_anybodycon_log(small, "s.log"); },
-                     [&] { parse_anybodycon_log(big, "b.log"); });
+        check_linear(
+            "AnyBody log reader", [&] { parse_anybodycon_log(small, "s.log"); },
+            [&] { parse_anybodycon_log(big, "b.log"); });
     }
     SUBCASE("AnyBody output file") {
         const std::string text = read_file(testutil::data("corpus/anybody/any_output_file.txt"));
         OutputFile f = parse_any_output_file(text, "o.txt");
         REQUIRE(f.rows > 0);
         // The header and the data rows repeated.
-        const std::size_t data_at = text.find('\n', text.find("IterationStep", text.find("----", text.find("Variables")))) + 1;
+        const std::size_t data_at =
+            text.find('\n', text.find("IterationStep", text.find("----", text.find("Variables")))) + 1;
         const std::string head = text.substr(0, data_at), rows = text.substr(data_at);
         auto file = [&](int times) {
             std::string s = head;
@@ -437,8 +449,9 @@ TEST_CASE("reliability: every reader is linear in its input") {
         };
         const std::string small = file(200), big = file(2000);
         REQUIRE(parse_any_output_file(small, "s.txt").rows == 200 * f.rows);
-        check_linear("AnyBody output file reader", [&] { parse_any_output_file(small, "s.txt"); },
-                     [&] { parse_any_output_file(big, "b.txt"); });
+        check_linear(
+            "AnyBody output file reader", [&] { parse_any_output_file(small, "s.txt"); },
+            [&] { parse_any_output_file(big, "b.txt"); });
     }
 }
 
@@ -447,7 +460,7 @@ TEST_CASE("reliability: every reader is linear in its input") {
 TEST_CASE("reliability: kill -9 at any moment of convert leaves the old file or the complete new one") {
     const std::string dir = testutil::scratch_dir("rel-kill");
     const std::string in = dir + "/big.json";
-    write_file_atomic(in, repeated_recording(12));   // ~1,600 frames: a few MB of BVH
+    write_file_atomic(in, repeated_recording(12));  // ~1,600 frames: a few MB of BVH
     for (const char* ext : {".bvh", ".csv", ".glb"}) {
         const std::string out = dir + "/out" + ext;
         // The complete output, from an undisturbed run.
@@ -474,7 +487,7 @@ TEST_CASE("reliability: kill -9 at any moment of convert leaves the old file or 
             (now == "old\n" ? old_seen : new_seen)++;
         }
         MESSAGE(std::string(ext) << ": " << old_seen << " kills left the old file, " << new_seen << " the new one (run "
-                    << full_s << " s)");
+                                 << full_s << " s)");
         CHECK(old_seen > 0);
         fs::remove(out);
     }
@@ -496,7 +509,7 @@ TEST_CASE("reliability: a temporary left by a killed writer is removed by the ne
     CHECK(r.exit_code == 0);
     CHECK(!fs::exists(stale));
     CHECK(!fs::exists(backup));
-    CHECK(fs::exists(live));   // its writer still runs
+    CHECK(fs::exists(live));  // its writer still runs
     CHECK(fs::exists(dir + "/out.bvh"));
 }
 
@@ -540,8 +553,9 @@ TEST_CASE("reliability: several files written together are all or nothing") {
     // The second target is a folder: its rename fails after the first was
     // replaced, which is then undone.
     fs::create_directories(dir + "/b.txt/inside");
-    CHECK_THROWS_WITH_AS(write_files_atomic({{dir + "/a.txt", "new a"}, {dir + "/c.txt", "new c"}, {dir + "/b.txt", "new b"}}),
-                         doctest::Contains("b.txt"), std::runtime_error);
+    CHECK_THROWS_WITH_AS(
+        write_files_atomic({{dir + "/a.txt", "new a"}, {dir + "/c.txt", "new c"}, {dir + "/b.txt", "new b"}}),
+        doctest::Contains("b.txt"), std::runtime_error);
     CHECK(read_file(dir + "/a.txt") == "old a");
     CHECK(entries(dir) == std::vector<std::string>{"a.txt", "b.txt"});
     write_files_atomic({{dir + "/a.txt", "new a"}, {dir + "/c.txt", "new c"}});
@@ -584,7 +598,7 @@ TEST_CASE("reliability: a read-only folder gives a clear error and changes nothi
             for (auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
             args.push_back(nullptr);
             execv(args[0], args.data());
-            _exit(errno == EACCES ? 125 : 127);   // 125: nobody cannot reach the copy
+            _exit(errno == EACCES ? 125 : 127);  // 125: nobody cannot reach the copy
         }
         r.exit_code = testutil::wait_exit(pid);
         r.err = read_file(err);
@@ -636,8 +650,9 @@ TEST_CASE("reliability: missing, empty, directory, truncated, garbage and wrong-
     }
 }
 
-TEST_CASE("reliability: edit files that are missing, empty, a folder, cut short, garbage, mislabelled, nested or "
-          "asking too much exit 2") {
+TEST_CASE(
+    "reliability: edit files that are missing, empty, a folder, cut short, garbage, mislabelled, nested or "
+    "asking too much exit 2") {
     const std::string dir = testutil::scratch_dir("rel-edit-table");
     const std::string src = dir + "/grab.json.lz";
     fs::copy_file(testutil::data("corpus/leap/grab.json.lz"), src);
@@ -674,7 +689,8 @@ TEST_CASE("reliability: edit files that are missing, empty, a folder, cut short,
                                  good.substr(header_end)),
          "hash.rmedit:1: source hash \"xxh64:zzzzzzzzzzzzzzzz\" is not xxh64:<16 hex digits>"},
         // Counts no journal can honour, and a frame far outside the source.
-        {edit("undo.rmedit", good + "{\"op\":\"undo\",\"count\":2147483647}\n"), "undo.rmedit:3: journal entry does not apply: cannot undo"},
+        {edit("undo.rmedit", good + "{\"op\":\"undo\",\"count\":2147483647}\n"),
+         "undo.rmedit:3: journal entry does not apply: cannot undo"},
         {edit("far.rmedit", good + "{\"op\":\"split\",\"clip\":0,\"at\":2000000000}\n"), "far.rmedit:3:"},
     };
     for (const Case& c : cases) {
@@ -719,7 +735,7 @@ TEST_CASE("reliability: AnyBodyCon hanging or crashing mid-run is reported, exit
     CAPTURE(r.err);
     CHECK(r.exit_code == 1);
     CHECK(has(r.err, "did not finish within 1 s and was stopped"));
-    CHECK(took < 30);   // not the 60 s the stand-in sleeps
+    CHECK(took < 30);  // not the 60 s the stand-in sleeps
     // The interpolation files written before the run are complete.
     CHECK(read_anyscript(dir + "/Model/InterpolVec/TimeSeries.any").find("TimeSerie") != nullptr);
 }

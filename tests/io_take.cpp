@@ -3,11 +3,11 @@
 // middle, and located header errors (truncated, bad magic, newer version).
 #include "test_util.hpp"
 
-#include "util/error.hpp"
-#include "solve/solver.hpp"
-#include "util/io_util.hpp"
 #include "formats/leap/leap_recording.hpp"
 #include "formats/take/take_file.hpp"
+#include "solve/solver.hpp"
+#include "util/error.hpp"
+#include "util/io_util.hpp"
 
 #include <doctest/doctest.h>
 
@@ -138,8 +138,8 @@ TEST_CASE("take: a real recording round-trips at storage precision, under 1.2 KB
                 CHECK(determinant(a.digits[1].bones[1].basis) * determinant(b.digits[1].bones[1].basis) > 0);
                 for (int f = 0; f < 5; ++f)
                     for (int bone = 0; bone < 4; ++bone) {
-                        worst_pos = std::max(worst_pos, norm(a.digits[f].bones[bone].prev_joint -
-                                                             b.digits[f].bones[bone].prev_joint));
+                        worst_pos = std::max(
+                            worst_pos, norm(a.digits[f].bones[bone].prev_joint - b.digits[f].bones[bone].prev_joint));
                         for (int r = 0; r < 3; ++r)
                             for (int col = 0; col < 3; ++col)
                                 worst_basis = std::max(worst_basis, std::fabs(a.digits[f].bones[bone].basis[r][col] -
@@ -271,8 +271,8 @@ TEST_CASE("take: a damaged chunk in the middle is reported and the rest recovere
         CHECK(c.recovery.closed);
         CHECK(c.recovery.bad_chunks == 1);
         REQUIRE(c.recovery.problems.size() == 1);
-        CHECK(c.recovery.problems[0] == "chunk at byte " + std::to_string(mid.offset) +
-                                            " (10 frames, " + std::to_string(mid.size - 24) +
+        CHECK(c.recovery.problems[0] == "chunk at byte " + std::to_string(mid.offset) + " (10 frames, " +
+                                            std::to_string(mid.size - 24) +
                                             " payload bytes) fails its checksum: skipped");
         REQUIRE(c.take.frames.size() == 123);
         Take ref = at_take_precision(src);
@@ -288,8 +288,8 @@ TEST_CASE("take: a damaged chunk in the middle is reported and the rest recovere
         CHECK(c.recovery.bad_chunks == 1);
         REQUIRE(c.recovery.problems.size() == 1);
         CHECK(c.recovery.problems[0].find("damaged chunk header at byte " + std::to_string(mid.offset)) == 0);
-        CHECK(c.recovery.problems[0].find("resynchronised on the chunk at byte " +
-                                          std::to_string(chunks[7].offset)) != std::string::npos);
+        CHECK(c.recovery.problems[0].find("resynchronised on the chunk at byte " + std::to_string(chunks[7].offset)) !=
+              std::string::npos);
         CHECK(c.take.frames.size() == 123);
         CHECK(c.take.frames[60].id == src.frames[70].id);
     }
@@ -327,8 +327,9 @@ TEST_CASE("take: header errors are located and clear") {
     expect_error(magic, "not a rosemotion take: bad magic at byte 0");
     std::string newer = good;
     newer[8] = 7;
-    expect_error(newer, "written by a newer version of rosemotion (take format version 7 at byte 8; this build "
-                        "reads up to version 1)");
+    expect_error(newer,
+                 "written by a newer version of rosemotion (take format version 7 at byte 8; this build "
+                 "reads up to version 1)");
     std::string hand_size = good;
     hand_size[16] = 0x10;
     expect_error(hand_size, "hand record size");

@@ -20,17 +20,17 @@ TEST_CASE("render camera: presets look where they say") {
     Vec3 r, u, b;
     apply_preset(c, ViewPreset::Top);
     c.axes(r, u, b);
-    CHECK(b.y == doctest::Approx(1));          // eye above
-    CHECK(u.z == doctest::Approx(-1));         // fingers (-z) point up in the picture
+    CHECK(b.y == doctest::Approx(1));   // eye above
+    CHECK(u.z == doctest::Approx(-1));  // fingers (-z) point up in the picture
     CHECK(c.eye().y == doctest::Approx(600));
     apply_preset(c, ViewPreset::Sensor);
     c.axes(r, u, b);
-    CHECK(b.y == doctest::Approx(-1));         // eye below, looking up like the sensor
+    CHECK(b.y == doctest::Approx(-1));  // eye below, looking up like the sensor
     CHECK(u.z == doctest::Approx(-1));
-    CHECK(r.x == doctest::Approx(-1));         // seen from below, +x is on the left
+    CHECK(r.x == doctest::Approx(-1));  // seen from below, +x is on the left
     apply_preset(c, ViewPreset::Front);
     c.axes(r, u, b);
-    CHECK(b.z > 0.9);                          // the user's side
+    CHECK(b.z > 0.9);  // the user's side
     CHECK(r.x == doctest::Approx(1));
     apply_preset(c, ViewPreset::Side);
     c.axes(r, u, b);

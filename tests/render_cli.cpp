@@ -8,8 +8,8 @@
 
 #include <doctest/doctest.h>
 
-#include <cstdlib>
 #include <stdlib.h>
+#include <cstdlib>
 #include <filesystem>
 
 using namespace rosemotion::render;
@@ -32,10 +32,12 @@ TEST_CASE("render cli: every input kind draws (recording .json and .json.lz, BVH
     std::string dir = testutil::scratch_dir("render-cli-kinds");
     auto conv = run({testutil::exe(), "convert", kPinch, dir + "/pinch.bvh"});
     REQUIRE(conv.exit_code == 0);
-    const std::vector<std::string> inputs = {kPinch, testutil::data("corpus/leap/pinch-57fps.json"),
+    const std::vector<std::string> inputs = {kPinch,
+                                             testutil::data("corpus/leap/pinch-57fps.json"),
                                              testutil::data("corpus/leap/grab.json.lz"),
                                              testutil::data("corpus/bvh/pymo_walk.bvh"),
-                                             testutil::data("corpus/bvh/leapmotion_air_hand1.bvh"), dir + "/pinch.bvh"};
+                                             testutil::data("corpus/bvh/leapmotion_air_hand1.bvh"),
+                                             dir + "/pinch.bvh"};
     int i = 0;
     for (const auto& in : inputs) {
         CAPTURE(in);
@@ -72,7 +74,8 @@ TEST_CASE("render cli: --frames writes a numbered series, --time picks the neare
     REQUIRE(r.exit_code == 0);
     std::vector<std::string> names;
     for (auto& p : testutil::list_dir(dir + "/series")) names.push_back(fs::path(p).filename().string());
-    CHECK(names == std::vector<std::string>{"frame_000005.png", "frame_000009.png", "frame_000013.png", "frame_000017.png"});
+    CHECK(names ==
+          std::vector<std::string>{"frame_000005.png", "frame_000009.png", "frame_000013.png", "frame_000017.png"});
     // Frame 60 is at 1.041 s in this recording.
     r = render({kPinch, "--time", "1.04", "--size", "64x48", "--out", dir + "/t.png"});
     REQUIRE(r.exit_code == 0);
@@ -116,11 +119,13 @@ TEST_CASE("render cli: bad usage and bad input are exit 2 with a clear message, 
         {{kPinch, "--frames", "1:500", "--out", dir}, "goes past the end"},
         {{kPinch, "--out", out}, "choose what to draw"},
         {{kPinch, "--frame", "1", "--time", "0", "--out", out}, "exclude each other"},
-        {{kPinch, "--frame", "1", "--view", "diagonal", "--out", out}, "--view diagonal: expected front, side, top or sensor"},
+        {{kPinch, "--frame", "1", "--view", "diagonal", "--out", out},
+         "--view diagonal: expected front, side, top or sensor"},
         {{kPinch, "--frame", "1", "--camera", "10", "--out", out}, "--camera 10: expected AZ,EL[,DIST]"},
         {{kPinch, "--frame", "1", "--camera", "0,95", "--out", out}, "elevation -90..90"},
         {{kPinch, "--frame", "1", "--reference", "anybody", "--out", out}, "add --ghost reference"},
-        {{kPinch, "--frame", "1", "--trail", "RightHandIndex9", "--out", out}, "--trail RightHandIndex9: no joint of that name"},
+        {{kPinch, "--frame", "1", "--trail", "RightHandIndex9", "--out", out},
+         "--trail RightHandIndex9: no joint of that name"},
         {{testutil::data("corpus/bvh/pymo_walk.bvh"), "--frame", "1", "--ghost", "reference", "--reference",
           "first-frame", "--out", out},
          "applies to Leap recordings"},

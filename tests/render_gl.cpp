@@ -3,9 +3,9 @@
 // draw (what Dear ImGui shares), drawing into a sub-viewport, the loader.
 #include "render_support.hpp"
 
+#include "formats/leap/leap_recording.hpp"
 #include "render/animation.hpp"
 #include "render/shader.hpp"
-#include "formats/leap/leap_recording.hpp"
 #include "test_util.hpp"
 
 #include <doctest/doctest.h>
@@ -19,7 +19,8 @@ using namespace rosemotion::render;
 namespace {
 
 Scene pinch_scene(int frame, Camera& cam, double aspect) {
-    static Animation anim = Animation::from_take(read_leap_recording(testutil::data("corpus/leap/pinch-57fps.json.lz")));
+    static Animation anim =
+        Animation::from_take(read_leap_recording(testutil::data("corpus/leap/pinch-57fps.json.lz")));
     Scene s;
     s.figures = anim.figures(frame);
     s.ghosts = anim.reference_figures(frame, std::nullopt);
@@ -44,7 +45,8 @@ Scene pinch_scene(int frame, Camera& cam, double aspect) {
 TEST_CASE("render gl: a shader that does not compile reports its file and the full compiler log") {
     rendertest::Headless h(64, 64);
     ShaderSource vs = embedded_shader("impostor.vert");
-    ShaderSource bad{"broken.frag", "#version 330 core\nout vec4 o;\nvoid main() {\n    o = vec4(undeclared_thing, 1.0);\n}\n"};
+    ShaderSource bad{"broken.frag",
+                     "#version 330 core\nout vec4 o;\nvoid main() {\n    o = vec4(undeclared_thing, 1.0);\n}\n"};
     try {
         ShaderProgram p(h.renderer->gl(), vs, bad, false);
         FAIL("a broken shader compiled");
@@ -63,7 +65,9 @@ TEST_CASE("render gl: a shader that does not compile reports its file and the fu
 
 TEST_CASE("render gl: a program that does not link reports the link log") {
     rendertest::Headless h(64, 64);
-    ShaderSource vs{"a.vert", "#version 330 core\nout vec3 v_value;\nvoid main() { v_value = vec3(1.0); gl_Position = vec4(0.0); }\n"};
+    ShaderSource vs{
+        "a.vert",
+        "#version 330 core\nout vec3 v_value;\nvoid main() { v_value = vec3(1.0); gl_Position = vec4(0.0); }\n"};
     ShaderSource fs{"b.frag", "#version 330 core\nin vec4 v_value;\nout vec4 o;\nvoid main() { o = v_value; }\n"};
     try {
         ShaderProgram p(h.renderer->gl(), vs, fs, false);
@@ -200,8 +204,7 @@ TEST_CASE("render gl: the loader table names what a context lacks") {
     GlApi api;
     CHECK_NOTHROW(api.load(real));
     GlProcLoader without_blit = [](const char* n) -> void* {
-        return std::strcmp(n, "glBindSampler") == 0 || std::strcmp(n, "glDrawArraysInstanced") == 0 ? nullptr
-                                                                                                         : real(n);
+        return std::strcmp(n, "glBindSampler") == 0 || std::strcmp(n, "glDrawArraysInstanced") == 0 ? nullptr : real(n);
     };
     try {
         GlApi a2;

@@ -35,12 +35,14 @@ const std::string kSplay = testutil::data("corpus/leap/HandSplay-110fps.json.lz"
 
 }  // namespace
 
-TEST_CASE("render image: pinch_front") { render_and_check("pinch_front", {kPinch, "--frame", "60", "--size", "320x240"}); }
+TEST_CASE("render image: pinch_front") {
+    render_and_check("pinch_front", {kPinch, "--frame", "60", "--size", "320x240"});
+}
 
 TEST_CASE("render image: pinch_top_ghost_trail_labels") {
-    render_and_check("pinch_top_ghost_trail_labels", {kPinch, "--frame", "100", "--size", "320x240", "--view", "top",
-                                                      "--ghost", "reference", "--trail", "RightHandIndex4_Nub",
-                                                      "--labels"});
+    render_and_check("pinch_top_ghost_trail_labels",
+                     {kPinch, "--frame", "100", "--size", "320x240", "--view", "top", "--ghost", "reference", "--trail",
+                      "RightHandIndex4_Nub", "--labels"});
 }
 
 TEST_CASE("render image: splay_sensor") {
@@ -94,7 +96,7 @@ TEST_CASE("render image: a changed picture fails the baseline check and leaves a
     REQUIRE(std::filesystem::exists(diff));
     Image d = read_png(diff);
     const auto* m = d.pixel(20, 110);
-    CHECK((m[0] == 255 && m[1] == 0 && m[2] == 255));   // differing pixels are magenta
+    CHECK((m[0] == 255 && m[1] == 0 && m[2] == 255));  // differing pixels are magenta
     CHECK(read_png(actual).pixel(20, 110)[0] == 0);
     std::filesystem::remove(actual);
     std::filesystem::remove(diff);

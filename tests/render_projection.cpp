@@ -25,9 +25,12 @@ Hsv to_hsv(double r, double g, double b) {
     o.v = mx;
     o.s = mx > 0 ? d / mx : 0;
     if (d <= 0) return o;
-    if (mx == r) o.h = 60 * std::fmod((g - b) / d + 6, 6.0);
-    else if (mx == g) o.h = 60 * ((b - r) / d + 2);
-    else o.h = 60 * ((r - g) / d + 4);
+    if (mx == r)
+        o.h = 60 * std::fmod((g - b) / d + 6, 6.0);
+    else if (mx == g)
+        o.h = 60 * ((b - r) / d + 2);
+    else
+        o.h = 60 * ((r - g) / d + 4);
     return o;
 }
 double hue_distance(double a, double b) {

@@ -15,11 +15,11 @@ using namespace rosemotion;
 using namespace rosemotion::render;
 
 TEST_CASE("render sides: body_side_of knows Left/Right words, L/R words and camelCase prefixes") {
-    for (const char* n : {"LeftUpLeg", "mixamorig:LeftArm", "Bip01_L_Thigh", "Bip01 L Hand", "L_hip", "l_hip",
-                          "hip_L", "hip_l", "hip.L", "hip.l", "lShldr", "LHipJoint", "shoulder-L"})
+    for (const char* n : {"LeftUpLeg", "mixamorig:LeftArm", "Bip01_L_Thigh", "Bip01 L Hand", "L_hip", "l_hip", "hip_L",
+                          "hip_l", "hip.L", "hip.l", "lShldr", "LHipJoint", "shoulder-L"})
         CHECK_MESSAGE(body_side_of(n) == -1, n);
-    for (const char* n : {"RightUpLeg", "Bip01_R_Thigh", "Bip01 R Hand", "R_hip", "r_hip", "hip_R", "hip.r",
-                          "rForeArm", "RHipJoint", "R_shoulder_jnt"})
+    for (const char* n : {"RightUpLeg", "Bip01_R_Thigh", "Bip01 R Hand", "R_hip", "r_hip", "hip_R", "hip.r", "rForeArm",
+                          "RHipJoint", "R_shoulder_jnt"})
         CHECK_MESSAGE(body_side_of(n) == 1, n);
     for (const char* n : {"Hips", "Spine1", "Bip01", "Bip01 Spine", "Bip01_Pelvis", "head_jnt", "Neck", "LowerBack",
                           "root", "Chest2", "FK_back1_jnt"})
@@ -55,8 +55,10 @@ TEST_CASE("render sides: a corpus skeleton renamed to other naming styles is col
         for (Joint& j : m.skeleton.joints) {
             if (j.end_site) continue;  // named after their parent
             const std::string& n = j.name;
-            if (n.rfind("Left", 0) == 0) j.name = style(n.substr(4), true), ++renamed;
-            else if (n.rfind("Right", 0) == 0) j.name = style(n.substr(5), false), ++renamed;
+            if (n.rfind("Left", 0) == 0)
+                j.name = style(n.substr(4), true), ++renamed;
+            else if (n.rfind("Right", 0) == 0)
+                j.name = style(n.substr(5), false), ++renamed;
             else if (n.size() > 1 && (n[0] == 'L' || n[0] == 'R') && std::isupper(static_cast<unsigned char>(n[1])))
                 j.name = style(n.substr(1), n[0] == 'L'), ++renamed;
         }
@@ -64,9 +66,10 @@ TEST_CASE("render sides: a corpus skeleton renamed to other naming styles is col
         const std::vector<PartColor> got = parts(m);
         int same = 0;
         for (std::size_t i = 0; i < want.size(); ++i) same += got[i] == want[i];
-        std::printf("side colours, %s names: %d renamed joints, %d of %zu joints coloured as the original "
-                    "(%d left, %d right)\n",
-                    label, renamed, same, want.size(), left, right);
+        std::printf(
+            "side colours, %s names: %d renamed joints, %d of %zu joints coloured as the original "
+            "(%d left, %d right)\n",
+            label, renamed, same, want.size(), left, right);
         CHECK_MESSAGE(got == want, label);
     }
 }

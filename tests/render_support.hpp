@@ -12,10 +12,10 @@
 // run build/tests/test_render), then look at them and commit tests/baselines.
 #pragma once
 
-#include "util/io_util.hpp"
 #include "render/context.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
+#include "util/io_util.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -60,9 +60,11 @@ inline CheckResult check_baseline(const std::string& name, const rosemotion::ren
                            std::to_string(actual.height) + "); actual: " + actual_path};
     }
     char stats[200];
-    std::snprintf(stats, sizeof stats, "%.3f %% of pixels differ by more than %d (limit %.1f %%), mean |diff| %.3f "
-                  "(limit %.1f), max %d", 100 * d.differing_fraction(), kChannelThreshold, 100 * kMaxDifferingFraction,
-                  d.mean_abs_diff, kMaxMeanAbsDiff, d.max_channel_diff);
+    std::snprintf(stats, sizeof stats,
+                  "%.3f %% of pixels differ by more than %d (limit %.1f %%), mean |diff| %.3f "
+                  "(limit %.1f), max %d",
+                  100 * d.differing_fraction(), kChannelThreshold, 100 * kMaxDifferingFraction, d.mean_abs_diff,
+                  kMaxMeanAbsDiff, d.max_channel_diff);
     if (d.differing_fraction() <= kMaxDifferingFraction && d.mean_abs_diff <= kMaxMeanAbsDiff)
         return {true, name + ": " + stats};
     write_png(actual_path, actual, 9);

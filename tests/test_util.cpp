@@ -2,21 +2,21 @@
 
 #include <doctest/doctest.h>
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
-#include <functional>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
+#include <functional>
 #include <sstream>
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <stdexcept>
 
 namespace fs = std::filesystem;
 
@@ -58,8 +58,10 @@ std::string folder_name(const std::string& s) {
     std::string out;
     for (unsigned char c : s) {
         bool keep = std::isalnum(c) || c == '.' || c == '_' || c == '-';
-        if (keep) out += static_cast<char>(c);
-        else if (!out.empty() && out.back() != '-') out += '-';
+        if (keep)
+            out += static_cast<char>(c);
+        else if (!out.empty() && out.back() != '-')
+            out += '-';
     }
     while (!out.empty() && out.back() == '-') out.pop_back();
     if (out.size() > 60) {
@@ -110,7 +112,7 @@ pid_t start(const std::vector<std::string>& argv, const std::string& out, const 
         dup2(e, 2);
         dup2(in, 0);
         if (fsize > 0) {
-            std::signal(SIGXFSZ, SIG_IGN);   // kept across exec: write() returns EFBIG instead
+            std::signal(SIGXFSZ, SIG_IGN);  // kept across exec: write() returns EFBIG instead
             rlimit rl{static_cast<rlim_t>(fsize), static_cast<rlim_t>(fsize)};
             setrlimit(RLIMIT_FSIZE, &rl);
         }
@@ -159,7 +161,8 @@ std::vector<std::string> list_dir(const std::string& dir, const std::string& suf
     std::vector<std::string> v;
     for (auto& e : fs::directory_iterator(dir)) {
         std::string p = e.path().string();
-        if (suffix.empty() || (p.size() >= suffix.size() && p.compare(p.size() - suffix.size(), suffix.size(), suffix) == 0))
+        if (suffix.empty() ||
+            (p.size() >= suffix.size() && p.compare(p.size() - suffix.size(), suffix.size(), suffix) == 0))
             v.push_back(p);
     }
     std::sort(v.begin(), v.end());

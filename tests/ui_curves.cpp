@@ -79,7 +79,8 @@ CsvAngles read_cli_csv(const std::string& path) {
 // identity-arm estimate for the wrist and elbow of a recording without arm data).
 CsvAngles cli_csv(const std::string& reference, const std::string& dir) {
     const std::string out = dir + "/cli-" + reference + ".csv";
-    auto r = testutil::run({testutil::exe(), "convert", kPinch, out, "--reference", reference, "--arm-estimate", "identity"});
+    auto r = testutil::run(
+        {testutil::exe(), "convert", kPinch, out, "--reference", reference, "--arm-estimate", "identity"});
     REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     return read_cli_csv(out);
 }
@@ -121,9 +122,12 @@ TEST_CASE("ui curves: shown, and the reference combo re-solves as the CLI's --re
     for (auto [item, name] : modes) {
         const auto c = app->curves().reference_combo();
         const double before = m.value(m.frames() / 2, {CurvesPanel::node_named("HandIndex2"), 0});
-        play(*app, "click left " + at(c.x + c.w / 2, c.y + c.h / 2) + "\nwait 2\nmouse " +
-                       at(c.x + c.w / 2, app->curves().reference_item_y(item)) + "\nwait 2\nclick left\n", 8);
-        INFO("combo " << c.x << "," << c.y << " " << c.w << "x" << c.h << " item y " << app->curves().reference_item_y(item));
+        play(*app,
+             "click left " + at(c.x + c.w / 2, c.y + c.h / 2) + "\nwait 2\nmouse " +
+                 at(c.x + c.w / 2, app->curves().reference_item_y(item)) + "\nwait 2\nclick left\n",
+             8);
+        INFO("combo " << c.x << "," << c.y << " " << c.w << "x" << c.h << " item y "
+                      << app->curves().reference_item_y(item));
         REQUIRE(m.options().reference == static_cast<ReferenceMode>(item));
         CHECK(m.value(m.frames() / 2, {CurvesPanel::node_named("HandIndex2"), 0}) != before);
         check_equal_to_cli(m, cli_csv(name, dir));
@@ -136,8 +140,10 @@ TEST_CASE("ui curves: dragging in the plot scrubs") {
     const auto p = app->curves().plot();
     const TimelineGeometry g = app->timeline();
     const float y = p.y + p.h / 2;
-    play(*app, "mouse " + at(p.x + p.w * 0.25f, y) + "\ndown left\nwait 2\nmouse " + at(p.x + p.w * 0.75f, y) +
-                   "\nwait 2\nup left\n", 7);
+    play(*app,
+         "mouse " + at(p.x + p.w * 0.25f, y) + "\ndown left\nwait 2\nmouse " + at(p.x + p.w * 0.75f, y) +
+             "\nwait 2\nup left\n",
+         7);
     const MotionSource& s = app->source();
     CHECK(app->transport().frame() == s.nearest_frame(g.time_at(p.x + p.w * 0.75f)));
     CHECK(app->transport().frame() > s.frames() / 2);
@@ -170,7 +176,9 @@ TEST_CASE("ui curves: the range-of-motion table equals the min/max of the CLI's 
     for (const RomRow& r : rows) {
         const auto& col = cli.at(m.node_name(r.key.node));
         double lo = 1e300, hi = -1e300;
-        for (const auto& v : col) lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]), hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
+        for (const auto& v : col)
+            lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]),
+            hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
         CHECK(r.min == doctest::Approx(lo).epsilon(1e-9));
         CHECK(r.max == doctest::Approx(hi).epsilon(1e-9));
         CHECK(r.range() > 0);
@@ -194,9 +202,15 @@ TEST_CASE("ui export: BVH, CSV and AnyBody from the panel equal rosemotion conve
     };
     const Case cases[] = {
         {ExportFormat::Bvh, "rot.bvh", {}, ReferenceMode::FirstFrame, BvhChannels::Rotation},
-        {ExportFormat::Bvh, "pos-vert.bvh", {"--channels", "position", "--reference", "anybody-vertical"},
-         ReferenceMode::AnyBodyVertical, BvhChannels::Position},
-        {ExportFormat::Csv, "angles.csv", {"--reference", "anybody-horizontal"}, ReferenceMode::AnyBodyHorizontal,
+        {ExportFormat::Bvh,
+         "pos-vert.bvh",
+         {"--channels", "position", "--reference", "anybody-vertical"},
+         ReferenceMode::AnyBodyVertical,
+         BvhChannels::Position},
+        {ExportFormat::Csv,
+         "angles.csv",
+         {"--reference", "anybody-horizontal"},
+         ReferenceMode::AnyBodyHorizontal,
          BvhChannels::Rotation},
     };
     for (const Case& c : cases) {
@@ -207,7 +221,7 @@ TEST_CASE("ui export: BVH, CSV and AnyBody from the panel equal rosemotion conve
         q.channels = c.channels;
         q.source_frames = app->range_frames();
         REQUIRE(ex.start(app->angles_shared(), q));
-        while (ex.running()) REQUIRE(app->frame());   // the UI keeps drawing
+        while (ex.running()) REQUIRE(app->frame());  // the UI keeps drawing
         ex.wait();
         INFO(ex.error());
         REQUIRE(ex.error().empty());
@@ -269,8 +283,8 @@ TEST_CASE("ui export: a PNG snapshot of the viewport at a chosen size") {
             const auto* p = img.pixel(x, y);
             if (std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 60) ++coloured;
         }
-    CHECK(coloured > 1000);   // the hand's coloured fingers
-    run_frames(*app, 2);      // the editor draws on after the snapshot
+    CHECK(coloured > 1000);  // the hand's coloured fingers
+    run_frames(*app, 2);     // the editor draws on after the snapshot
 }
 
 TEST_CASE("ui curves: the window with curves matches its baseline (1280x720)") {
@@ -306,14 +320,15 @@ std::string without_source_line(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("ui curves: after a cut and a new in/out, curves, ROM and exports cover the in/out range on the clip's time axis") {
+TEST_CASE(
+    "ui curves: after a cut and a new in/out, curves, ROM and exports cover the in/out range on the clip's time axis") {
     const std::string dir = testutil::scratch_dir("ui_curves_inout");
     auto app = curves_editor();
     run_frames(*app, 2);
     const int n = app->source().frames();
     REQUIRE(n > 100);
     AngleModel& m = app->angles();
-    CHECK(m.result().track.source_frames.size() == static_cast<std::size_t>(n));   // no in/out yet: the whole clip
+    CHECK(m.result().track.source_frames.size() == static_cast<std::size_t>(n));  // no in/out yet: the whole clip
 
     // Cut positions 20..40, then in/out over positions 10..80 (across the cut).
     key_at(*app, 20, "I");
@@ -353,7 +368,7 @@ TEST_CASE("ui curves: after a cut and a new in/out, curves, ROM and exports cove
 
     // Undo back to the in/out before the cut... and redo: the solve follows.
     play(*app, "key ctrl+z\nwait 2\nkey ctrl+z\nwait 2\n", 6);
-    CHECK(m.result().track.source_frames.size() == static_cast<std::size_t>(n - 21));   // after the cut, in/out cleared
+    CHECK(m.result().track.source_frames.size() == static_cast<std::size_t>(n - 21));  // after the cut, in/out cleared
     play(*app, "key ctrl+shift+z\nwait 2\nkey ctrl+shift+z\nwait 2\n", 6);
     CHECK(m.result().track.source_frames == expect);
 
@@ -374,7 +389,7 @@ TEST_CASE("ui curves: after a cut and a new in/out, curves, ROM and exports cove
         q.out = dir + "/editor-" + c.name;
         q.options.reference = c.reference;
         q.source_frames = app->range_frames();
-        app->fill_export_clip(q);   // as the Export button does
+        app->fill_export_clip(q);  // as the Export button does
         REQUIRE(ex.start(app->angles_shared(), q));
         while (ex.running()) REQUIRE(app->frame());
         ex.wait();
@@ -408,7 +423,8 @@ TEST_CASE("ui curves: after a cut and a new in/out, curves, ROM and exports cove
     for (const RomRow& r : m.rom(app->curves().curves)) {
         double lo = 1e300, hi = -1e300;
         for (const auto& v : cli.at(m.node_name(r.key.node)))
-            lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]), hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
+            lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]),
+            hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
         CHECK(r.min == doctest::Approx(lo).epsilon(1e-9));
         CHECK(r.max == doctest::Approx(hi).epsilon(1e-9));
     }

@@ -115,8 +115,10 @@ TEST_CASE("ui: in/out keys, cut, undo/redo, split, markers, trim, history clicks
         const float xi = g.x_of(app->source().time_s(2)) + 1;
         const float x2 = g.x_of(app->source().time_s(4)), x3 = g.x_of(app->source().time_s(6));
         const float y = g.y0 + 6;
-        play(*app, "mouse " + at(xi, y) + "\nwait 1\ndown left\nwait 1\nmouse " + at(x2, y) + "\nwait 1\nmouse " +
-                       at(x3, y) + "\nwait 1\nup left\nwait 2\n", 7);
+        play(*app,
+             "mouse " + at(xi, y) + "\nwait 1\ndown left\nwait 1\nmouse " + at(x2, y) + "\nwait 1\nmouse " + at(x3, y) +
+                 "\nwait 1\nup left\nwait 2\n",
+             7);
         CHECK(app->source().clip().in() == 6);
         CHECK(app->session().history().done_count() == steps + 1);
         CHECK(app->transport().frame() == 2);  // the drag did not scrub
@@ -142,7 +144,7 @@ TEST_CASE("ui: in/out keys, cut, undo/redo, split, markers, trim, history clicks
         // A click on a later (undone, greyed) entry redoes up to it: entry 8 = after the trim.
         REQUIRE(app->history_rows().size() == static_cast<std::size_t>(done + 1));
         const LayoutRects::Rect r8 = app->history_rows()[8];
-        REQUIRE(r8.h > 0);   // in view: the list keeps the current step in view
+        REQUIRE(r8.h > 0);  // in view: the list keeps the current step in view
         play(*app, "click left " + at(r8.x + 20, r8.y + r8.h / 2) + "\nwait 2\n", 3);
         CHECK(app->session().history().done_count() == 8);
         CHECK(app->session().history().undone_count() == done - 8);
@@ -211,7 +213,7 @@ TEST_CASE("ui: the edited timeline matches its baseline (1280x720: in/out, a cut
     const int n = app->source().frames();
     key_at(*app, 40, "I");
     key_at(*app, 60, "O");
-    key_at(*app, 50, "DELETE");   // cut 40..60
+    key_at(*app, 50, "DELETE");  // cut 40..60
     key_at(*app, 15, "M");
     key_at(*app, 80, "M");
     app->edit([&](EditSession& e) { e.rename_marker(e.clip().markers()[0].id, "pinch start"); });

@@ -122,7 +122,7 @@ TEST_CASE("ui: a click on the timeline moves the playhead to the frame under the
     const TimelineGeometry g = app->timeline();
     REQUIRE(g.x1 - g.x0 > 500);
     const float y = 0.5f * (g.y0 + g.y1);
-    const float x = std::floor(g.x0 + 0.37f * (g.x1 - g.x0));   // whole pixels: ImGui floors mouse positions
+    const float x = std::floor(g.x0 + 0.37f * (g.x1 - g.x0));  // whole pixels: ImGui floors mouse positions
     const int expected = s.nearest_frame(g.time_at(x));
     REQUIRE(expected > 10);
     REQUIRE(expected < s.frames() - 10);
@@ -136,8 +136,8 @@ TEST_CASE("ui: a click on the timeline moves the playhead to the frame under the
         app->transport().set_playing(true, s);
         // Whole pixels: ImGui floors mouse positions.
         const float x1 = std::floor(g.x0 + 0.2f * (g.x1 - g.x0)), x2 = std::floor(g.x0 + 0.8f * (g.x1 - g.x0));
-        app->set_script(InputScript::parse("mouse " + at(x1, y) + "\ndown left\nwait 6\nmouse " + at(x2, y) +
-                                               "\nwait 1\nup left\n", "drag"));
+        app->set_script(InputScript::parse(
+            "mouse " + at(x1, y) + "\ndown left\nwait 6\nmouse " + at(x2, y) + "\nwait 1\nup left\n", "drag"));
         run_frames(*app, 1);
         CHECK(app->transport().frame() == s.nearest_frame(g.time_at(x1)));
         run_frames(*app, 5);  // held still while playing: the playhead stays under the mouse
@@ -202,8 +202,9 @@ TEST_CASE("ui: dragging in the viewport orbits, shift-drag pans, the wheel zooms
     const LayoutRects::Rect v = app->layout().viewport;
     const float cx = v.x + 0.4f * v.w, cy = v.y + 0.6f * v.h;
     const render::Camera before = app->viewport().camera();
-    play(*app, "mouse " + at(cx, cy) + "\ndown left\nwait 1\nmouse " + at(cx + 100, cy - 50) +
-                   "\nwait 1\nup left\nwait 1\n", 4);
+    play(*app,
+         "mouse " + at(cx, cy) + "\ndown left\nwait 1\nmouse " + at(cx + 100, cy - 50) + "\nwait 1\nup left\nwait 1\n",
+         4);
     const render::Camera& cam = app->viewport().camera();
     CHECK(cam.azimuth_deg == doctest::Approx(before.azimuth_deg - 40));
     CHECK(cam.elevation_deg == doctest::Approx(before.elevation_deg - 20));
@@ -212,8 +213,10 @@ TEST_CASE("ui: dragging in the viewport orbits, shift-drag pans, the wheel zooms
     play(*app, "mouse " + at(cx, cy) + "\nwheel 2\nwait 1\n", 2);
     CHECK(cam.distance == doctest::Approx(d0 * 0.88 * 0.88));
     const Vec3 t0 = cam.target;
-    play(*app, "mouse " + at(cx, cy) + "\nkeydown SHIFT\ndown left\nwait 1\nmouse " + at(cx + 80, cy) +
-                   "\nwait 1\nup left\nkeyup SHIFT\nwait 1\n", 4);
+    play(*app,
+         "mouse " + at(cx, cy) + "\nkeydown SHIFT\ndown left\nwait 1\nmouse " + at(cx + 80, cy) +
+             "\nwait 1\nup left\nkeyup SHIFT\nwait 1\n",
+         4);
     CHECK(cam.azimuth_deg == doctest::Approx(before.azimuth_deg - 40));  // no orbit while panning
     CHECK(norm(cam.target - t0) > 1);
     // The wheel over the timeline does not zoom the view.
@@ -224,7 +227,7 @@ TEST_CASE("ui: dragging in the viewport orbits, shift-drag pans, the wheel zooms
 TEST_CASE("ui: the editor window matches its baseline (1280x720, playing)") {
     auto app = headless_editor(1280, 720);
     app->set_script(InputScript::parse("frame 1\nkey SPACE\n", "shot"));
-    run_frames(*app, 31);      // half a second of playback
+    run_frames(*app, 31);       // half a second of playback
     REQUIRE(app->frame(true));  // frame 31
     const render::Image& img = app->last_capture();
     REQUIRE(img.width == 1280);
@@ -232,7 +235,7 @@ TEST_CASE("ui: the editor window matches its baseline (1280x720, playing)") {
     const RegionStats vp = stats(img, app->layout().viewport), tl = stats(img, app->layout().timeline);
     CHECK(vp.saturated > 3000);  // the hand's coloured fingers
     CHECK(tl.playhead > 40);
-    CHECK(tl.green > 3000);       // the hand-presence lane
+    CHECK(tl.green > 3000);  // the hand-presence lane
     auto c = rendertest::check_baseline("ui_editor_playing_720", img);
     INFO(c.message);
     CHECK(c.ok);
@@ -240,12 +243,14 @@ TEST_CASE("ui: the editor window matches its baseline (1280x720, playing)") {
 }
 
 TEST_CASE("ui: script errors name the file and line") {
-    CHECK_THROWS_WITH_AS(InputScript::parse("frame 3\n# fine\nbogus 1\n", "s.txt"),
-                         doctest::Contains("s.txt:3"), InputError);
-    CHECK_THROWS_WITH_AS(InputScript::parse("key NOPE\n", "s.txt"), doctest::Contains("unknown key 'NOPE'"), InputError);
+    CHECK_THROWS_WITH_AS(InputScript::parse("frame 3\n# fine\nbogus 1\n", "s.txt"), doctest::Contains("s.txt:3"),
+                         InputError);
+    CHECK_THROWS_WITH_AS(InputScript::parse("key NOPE\n", "s.txt"), doctest::Contains("unknown key 'NOPE'"),
+                         InputError);
     CHECK_THROWS_WITH_AS(InputScript::parse("frame 9\nframe 2\n", "s.txt"), doctest::Contains("s.txt:2"), InputError);
     CHECK_THROWS_WITH_AS(InputScript::parse("mouse 10\n", "s.txt"), doctest::Contains("s.txt:1"), InputError);
-    InputScript ok = InputScript::parse("frame 2\nkey ctrl+shift+z\nclick left 5 6\nwait 3\nscreenshot a b.png\n", "ok");
+    InputScript ok =
+        InputScript::parse("frame 2\nkey ctrl+shift+z\nclick left 5 6\nwait 3\nscreenshot a b.png\n", "ok");
     REQUIRE(ok.events().size() == 6);
     CHECK(ok.events()[0].ctrl);
     CHECK(ok.events()[0].shift);
@@ -332,7 +337,8 @@ TEST_CASE("ui: the wheel over the timeline zooms around the mouse, a middle drag
     play(*app, "click left " + at(xc, y) + "\n", 2);
     CHECK(app->transport().frame() == s.nearest_frame(z.time_at(xc)));
     // Middle drag 100 px to the left shows later times.
-    play(*app, "mouse " + at(xm, y) + "\ndown middle\nwait 1\nmouse " + at(xm - 100, y) + "\nwait 1\nup middle\nwait 1\n", 4);
+    play(*app,
+         "mouse " + at(xm, y) + "\ndown middle\nwait 1\nmouse " + at(xm - 100, y) + "\nwait 1\nup middle\nwait 1\n", 4);
     const TimelineGeometry p = app->timeline();
     CHECK(p.t1 - p.t0 == doctest::Approx(z.t1 - z.t0));
     CHECK(p.t0 == doctest::Approx(z.t0 + 100 * (z.t1 - z.t0) / (z.x1 - z.x0)));
@@ -352,7 +358,7 @@ TEST_CASE("ui: a file dropped onto the window opens, a bad one shows its error i
     app->transport().seek_frame(40, app->source());
     play(*app, "drop " + bad + "\nwait 2\n", 3);
     CHECK(app->error_message().find("broken.bvh") != std::string::npos);
-    CHECK(app->source().path() == kPinch);        // the take stays open
+    CHECK(app->source().path() == kPinch);  // the take stays open
     CHECK(app->transport().frame() == 40);
     REQUIRE(app->frame(true));
     const LayoutRects::Rect v = app->layout().viewport;

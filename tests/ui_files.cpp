@@ -66,7 +66,8 @@ std::vector<std::string> names(const FileBrowser& b) {
 
 }  // namespace
 
-TEST_CASE("ui files: the Open dialog lists folders and readable files, filters, places, typed paths, a double click opens") {
+TEST_CASE(
+    "ui files: the Open dialog lists folders and readable files, filters, places, typed paths, a double click opens") {
     const std::string dir = testutil::scratch_dir("ui-files-browser");
     fs::create_directories(dir + "/sub");
     fs::copy_file(kPinch, dir + "/c.json.lz");
@@ -123,7 +124,7 @@ TEST_CASE("ui files: the Open dialog lists folders and readable files, filters, 
                     fs::weakly_canonical(dir).string() + "/c.json.lz") != again->prefs().recent_files.end());
     write_file_atomic(settings, "{ not json");
     auto third = editor_on(kPinch, settings);
-    CHECK(third->prefs().recent_files.size() == 1);   // only the file it opened
+    CHECK(third->prefs().recent_files.size() == 1);  // only the file it opened
     CHECK(load_prefs(dir + "/missing.json").problem.empty());
 }
 
@@ -167,7 +168,7 @@ TEST_CASE("ui files: unsaved changes are asked about before opening another file
     auto clean = editor_on(kPinch);
     run_frames(*clean, 2);
     clean->set_script(InputScript::parse("key ctrl+q\nwait 2\n", "q"));
-    CHECK_FALSE(clean->frame());   // closed in the frame the key was pressed
+    CHECK_FALSE(clean->frame());  // closed in the frame the key was pressed
 }
 
 TEST_CASE("ui files: an edit file opens with its source, clip and history") {
@@ -195,7 +196,7 @@ TEST_CASE("ui files: an edit file opens with its source, clip and history") {
     CHECK(other->source().frames() == n - 21);
     CHECK(other->session().history().done_count() == steps);
     CHECK(other->range_frames() == clip.in_out_source_frames());
-    play(*other, "key ctrl+z\nwait 2\nkey ctrl+z\nwait 2\n", 6);   // the marker and the cut taken back
+    play(*other, "key ctrl+z\nwait 2\nkey ctrl+z\nwait 2\n", 6);  // the marker and the cut taken back
     CHECK(other->source().frames() == n);
 }
 
@@ -205,7 +206,7 @@ TEST_CASE("ui files: a bad file at start opens the window on the bundled recordi
     write_file_atomic(bad, "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
     auto app = editor_on(bad);
     INFO(app->error_message());
-    CHECK(app->error_message().find(bad + ":5:1") != std::string::npos);   // file, line and column
+    CHECK(app->error_message().find(bad + ":5:1") != std::string::npos);  // file, line and column
     CHECK(app->source().path() == bundled_recording());
     REQUIRE(app->frame(true));
     long red = 0;
@@ -215,7 +216,7 @@ TEST_CASE("ui files: a bad file at start opens the window on the bundled recordi
             const auto* p = img.pixel(x, y);
             red += p[0] > 150 && p[1] < 110 && p[2] < 110;
         }
-    CHECK(red > 100);   // the error box's text
+    CHECK(red > 100);  // the error box's text
     render::write_png(dir + "/bad-start.png", img);
     play(*app, "key ENTER\nwait 2\n", 3);
     CHECK(app->error_message().empty());
@@ -227,7 +228,7 @@ TEST_CASE("ui files: the in/out range saved as a new take reads back with the sa
     run_frames(*app, 2);
     key_at(*app, 10, "I");
     key_at(*app, 50, "O");
-    key_at(*app, 30, "S");   // a split: the range is the head clip's 10..29
+    key_at(*app, 30, "S");  // a split: the range is the head clip's 10..29
     REQUIRE(app->source().frames() == 30);
     const std::vector<int> frames = app->range_frames();
     REQUIRE(frames.size() == 20);
@@ -249,7 +250,7 @@ TEST_CASE("ui files: the in/out range saved as a new take reads back with the sa
         CHECK(t.take.frames[i].timestamp_us == store->timestamp_us(frames[i]));
         CHECK(t.take.frames[i].hands.size() == store->frame(frames[i]).hands.size());
     }
-    CHECK(testutil::list_dir(dir).size() == 1);   // no temporary left
+    CHECK(testutil::list_dir(dir).size() == 1);  // no temporary left
     // It opens in the editor.
     auto taken = editor_on(q.out);
     CHECK(taken->error_message().empty());

@@ -82,7 +82,7 @@ TEST_CASE("ui viewport: a click picks a joint, the readout shows its angles, pos
     play(*app, "click left " + at(x, y) + "\nwait 2\n", 3);
     REQUIRE(app->viewport().picked().valid());
     CHECK(app->viewport().picked().name == name);
-    CHECK(app->transport().frame() == frame);   // a click in the view does not scrub
+    CHECK(app->transport().frame() == frame);  // a click in the view does not scrub
     const JointReadout r = app->joint_readout();
     CHECK(r.name == name);
     REQUIRE(r.present);
@@ -195,7 +195,7 @@ TEST_CASE("ui export: a frame series and a contact sheet of the in/out range, ca
     CHECK(ex.running());
     int frames = 0;
     while (ex.running()) {
-        REQUIRE(app->frame());   // drawn a few per UI frame; the UI keeps going
+        REQUIRE(app->frame());  // drawn a few per UI frame; the UI keeps going
         ++frames;
     }
     INFO(ex.error());
@@ -210,7 +210,7 @@ TEST_CASE("ui export: a frame series and a contact sheet of the in/out range, ca
     // Each picture is the viewport's drawing of that frame.
     const render::Image want = app->viewport().snapshot(10, 320, 180);
     CHECK(render::compare_images(want, first, 0).differing == 0);
-    CHECK(testutil::list_dir(dir).size() == 1);   // only the series folder
+    CHECK(testutil::list_dir(dir).size() == 1);  // only the series folder
 
     // A folder that is not empty is refused; cancel removes what was drawn.
     CHECK_FALSE(ex.start(app->angles_shared(), q, {}, app->picture_fns()));
@@ -218,7 +218,7 @@ TEST_CASE("ui export: a frame series and a contact sheet of the in/out range, ca
     q.out = dir + "/cancelled";
     q.series_step = 1;
     REQUIRE(ex.start(app->angles_shared(), q, {}, app->picture_fns()));
-    ex.step(0);   // one frame drawn
+    ex.step(0);  // one frame drawn
     ex.cancel();
     run_frames(*app, 2);
     CHECK_FALSE(ex.running());
@@ -246,6 +246,6 @@ TEST_CASE("ui export: a frame series and a contact sheet of the in/out range, ca
             const auto* px = sheet.pixel(xx, yy);
             if (std::max({px[0], px[1], px[2]}) - std::min({px[0], px[1], px[2]}) > 60) ++coloured;
         }
-    CHECK(coloured > 2000);   // six hands
+    CHECK(coloured > 2000);  // six hands
     render::write_png(dir + "/../ui-viewport-sheet.png", sheet);
 }

@@ -6,11 +6,11 @@
 namespace rosemotion {
 
 struct BvhBenchResult {
-    double mb = 0;          ///< size of the generated text, 10^6 bytes
-    double read_mb_s = 0;   ///< parse_bvh of the in-memory text, best of `repeats`
-    double write_mb_s = 0;  ///< format_bvh of the parsed motion (output MB / s), best of `repeats`
-    int frames = 0;         ///< frames in the generated file
-    double written_mb = 0;  ///< size of format_bvh's output, 10^6 bytes
+    double mb = 0;               ///< size of the generated text, 10^6 bytes
+    double read_mb_s = 0;        ///< parse_bvh of the in-memory text, best of `repeats`
+    double write_mb_s = 0;       ///< format_bvh of the parsed motion (output MB / s), best of `repeats`
+    int frames = 0;              ///< frames in the generated file
+    double written_mb = 0;       ///< size of format_bvh's output, 10^6 bytes
     double read_file_mb_s = 0;   ///< read_bvh of the generated file (file read + parse)
     double write_file_mb_s = 0;  ///< write_bvh (format + atomic write with fsync) beside it, then removed
     int repeats = 0;

@@ -7,13 +7,14 @@
 
 #include "anybody/anybody_results.hpp"
 #include "anybody/anybody_run.hpp"
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
 #include "util/process.hpp"
 
+#include <unistd.h>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +22,6 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -72,7 +72,8 @@ std::string relative_or_absolute(const fs::path& p, const fs::path& base) {
 std::vector<NamedText> files_from_dir(const std::string& dir, const std::string& range, int first, int last,
                                       const std::string& scratch) {
     std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw InputError(dir, "not a folder (--files wants a folder of interpolation files)");
+    if (!fs::is_directory(dir, ec))
+        throw InputError(dir, "not a folder (--files wants a folder of interpolation files)");
     std::vector<NamedText> files;
     for (const auto& e : fs::directory_iterator(dir)) {
         std::string name = e.path().filename().string();
@@ -100,12 +101,11 @@ int frames_of(const std::vector<NamedText>& files) {
     return 0;
 }
 
-
 // The checked numbers of `run`'s options.
 struct RunPlan {
     std::vector<AnyBodyOp> ops;
     int first = 0, last = 0;
-    long nstep = -1;   // -1: leave alone; 0: the number of frames
+    long nstep = -1;  // -1: leave alone; 0: the number of frames
     fs::path main_path, model_dir, interpol_dir;
     std::string stem;
 };
@@ -171,14 +171,14 @@ int place_interpolation_files(const RunArgs& a, const RunPlan& p) {
                                      ? fs::temp_directory_path() / ("rosemotion-cut-" + std::to_string(::getpid()))
                                      : p.interpol_dir.parent_path() / ".rosemotion-cut";
         files = files_from_dir(a.files, a.range, p.first, p.last, scratch.string());
-        files_said = a.files + ": " + std::to_string(files.size()) + " files" +
-                     (a.range.empty() ? "" : ", frames " + a.range);
+        files_said =
+            a.files + ": " + std::to_string(files.size()) + " files" + (a.range.empty() ? "" : ", frames " + a.range);
     }
     const std::string dir = p.interpol_dir.string();
     if (!files.empty()) {
         // A dry run writes nothing (docs/anyscript.md 9): every step says what it would write.
         if (!a.dry_run) {
-            CreatedDirectories made(dir);   // removed again when the write fails
+            CreatedDirectories made(dir);  // removed again when the write fails
             write_files_together(dir, files);
             made.keep();
         }
@@ -194,8 +194,10 @@ int place_interpolation_files(const RunArgs& a, const RunPlan& p) {
             if (e.is_regular_file() && e.path().extension() == ".any")
                 existing.push_back({e.path().filename().string(), read_file(e.path().string())});
     if (existing.empty()) {
-        print_error("%s has no interpolation files yet: give --from IN (a recording, take or BVH) or "
-                             "--files DIR", dir.c_str());
+        print_error(
+            "%s has no interpolation files yet: give --from IN (a recording, take or BVH) or "
+            "--files DIR",
+            dir.c_str());
         return -1;
     }
     const int frames = frames_of(existing);
@@ -258,16 +260,17 @@ ProcessResult run_anybodycon_logged(const AnyBodyCon& con, const RunArgs& a, con
     std::ofstream log(f.log, std::ios::binary | std::ios::trunc);
     if (!log) throw std::runtime_error(f.log.string() + ": cannot write the log");
     ProcessOptions po = anybodycon_process(con, f.macro.filename().string(), p.model_dir.string(), a.timeout);
-    po.on_output = [&](OutputStream, std::string_view piece) {   // the runner's reader thread
+    po.on_output = [&](OutputStream, std::string_view piece) {  // the runner's reader thread
         std::fwrite(piece.data(), 1, piece.size(), stdout);
         std::fflush(stdout);
         log.write(piece.data(), static_cast<std::streamsize>(piece.size()));
         log.flush();
         captured.append(piece);
     };
-    po.on_line = [](const OutputLine&) {};   // the raw pieces above are all we keep
+    po.on_line = [](const OutputLine&) {};  // the raw pieces above are all we keep
     g_stop_signal = 0;
-    struct sigaction sa {}, old_int {}, old_term {};
+    struct sigaction sa {
+    }, old_int{}, old_term{};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     ::sigaction(SIGINT, &sa, &old_int);
@@ -306,10 +309,10 @@ int judge_run(const ProcessResult& cr, const std::string& captured, const RunArg
     }
     if (cr.exit_code != 0 || !parsed.errors.empty()) {
         if (cr.exit_code != 0)
-            print_error("AnyBodyCon failed: %s, %zu error(s) in the log (log: %s)", describe_anybodycon_exit(cr.exit_code).c_str(), parsed.errors.size(), log.c_str());
+            print_error("AnyBodyCon failed: %s, %zu error(s) in the log (log: %s)",
+                        describe_anybodycon_exit(cr.exit_code).c_str(), parsed.errors.size(), log.c_str());
         else
-            print_error("AnyBodyCon reported %zu error(s) (log: %s)", parsed.errors.size(),
-                         log.c_str());
+            print_error("AnyBodyCon reported %zu error(s) (log: %s)", parsed.errors.size(), log.c_str());
         for (std::size_t i = 0; i < parsed.errors.size() && i < 5; ++i)
             std::fprintf(stderr, "  %s\n", parsed.errors[i].c_str());
         return 1;
@@ -325,7 +328,8 @@ int after_run(const AnyBodyCon& con, const RunPlan& p, const RunFiles& f) {
     std::error_code ec;
     if (f.save) {
         if (!fs::is_regular_file(f.out_h5, ec)) {
-            print_error("AnyBodyCon finished but did not write %s (log: %s)", f.out_h5.string().c_str(), f.log.string().c_str());
+            print_error("AnyBodyCon finished but did not write %s (log: %s)", f.out_h5.string().c_str(),
+                        f.log.string().c_str());
             return 1;
         }
         H5Results h5 = read_anydata_h5_index(f.out_h5.string());
@@ -357,10 +361,10 @@ int after_run(const AnyBodyCon& con, const RunPlan& p, const RunFiles& f) {
 int run_run(const RunArgs& a) {
     RunPlan p;
     if (!plan_run(a, p)) return 2;
-    const int frames = place_interpolation_files(a, p);   // 1.
+    const int frames = place_interpolation_files(a, p);  // 1.
     if (frames < 0) return 2;
-    set_nstep(a, p, frames);                               // 2.
-    const RunFiles f = write_macros(a, p);                 // 3.
+    set_nstep(a, p, frames);                // 2.
+    const RunFiles f = write_macros(a, p);  // 3.
 
     // 4. AnyBodyCon.
     std::vector<std::string> searched;
@@ -383,8 +387,10 @@ int run_run(const RunArgs& a) {
     if (!con) {
         std::string where;
         for (const auto& s2 : searched) where += "\n  " + s2;
-        print_error("no AnyBodyCon configured or found; looked at:%s\nEverything else is ready: run the "
-                             "macro %s with AnyBodyCon (-m) in %s, or give --anybodycon PATH.", where.c_str(), f.macro.string().c_str(), p.model_dir.string().c_str());
+        print_error(
+            "no AnyBodyCon configured or found; looked at:%s\nEverything else is ready: run the "
+            "macro %s with AnyBodyCon (-m) in %s, or give --anybodycon PATH.",
+            where.c_str(), f.macro.string().c_str(), p.model_dir.string().c_str());
         return 2;
     }
     std::printf("running (%s, time limit %s): %s\n", con->found_by.c_str(),
@@ -394,7 +400,7 @@ int run_run(const RunArgs& a) {
     std::string captured;
     const ProcessResult cr = run_anybodycon_logged(*con, a, p, f, captured);
     if (int rc = judge_run(cr, captured, a, f); rc != 0) return rc;
-    return after_run(*con, p, f);                          // 5.
+    return after_run(*con, p, f);  // 5.
 }
 
 // ---- results ------------------------------------------------------------------------
@@ -466,26 +472,33 @@ CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run) {
     cut->callback([&run, a] { run = [a] { return run_cut(*a); }; });
 
     auto* rc = group->add_subcommand(
-        "run", "Put interpolation files into <folder of MAIN>/Model/InterpolVec/, set nStep, write the macro and run "
-               "AnyBodyCon on it (docs/anyscript.md 9)");
+        "run",
+        "Put interpolation files into <folder of MAIN>/Model/InterpolVec/, set nStep, write the macro and run "
+        "AnyBodyCon on it (docs/anyscript.md 9)");
     auto r = std::make_shared<RunArgs>();
     rc->add_option("--main", r->main, "the model's main AnyScript file (e.g. HAND.Main.any)")->required();
     rc->add_option("--from", r->from, "make the interpolation files from this recording, take or hand BVH");
     rc->add_option("--files", r->files, "or copy these interpolation files (a folder, e.g. from convert --to anybody)");
-    rc->add_option("--ops", r->ops, "operations, comma-separated: load,initial-conditions,kinematics,inverse-dynamics,"
-                                    "dump,save-h5,replay (default: all but replay, which opens the AnyBody GUI)");
-    rc->add_option("--nstep", r->nstep, "rewrite every `nStep = ...;` of MAIN to N time steps (or \"frames\": the "
-                                        "number of frames)");
+    rc->add_option("--ops", r->ops,
+                   "operations, comma-separated: load,initial-conditions,kinematics,inverse-dynamics,"
+                   "dump,save-h5,replay (default: all but replay, which opens the AnyBody GUI)");
+    rc->add_option("--nstep", r->nstep,
+                   "rewrite every `nStep = ...;` of MAIN to N time steps (or \"frames\": the "
+                   "number of frames)");
     rc->add_option("--range", r->range, "keep frames A..B (1-based, inclusive) of the input or of --files");
-    rc->add_option("--output", r->output, "where the study output is saved (default <folder of MAIN>/Output/"
-                                          "<name>.anydata.h5)");
-    rc->add_option("--anybodycon", r->anybodycon, "AnyBodyCon program (or its folder; a .exe runs through wine); "
-                                                  "default: $ROSEMOTION_ANYBODYCON, PATH, Wine prefixes");
+    rc->add_option("--output", r->output,
+                   "where the study output is saved (default <folder of MAIN>/Output/"
+                   "<name>.anydata.h5)");
+    rc->add_option("--anybodycon", r->anybodycon,
+                   "AnyBodyCon program (or its folder; a .exe runs through wine); "
+                   "default: $ROSEMOTION_ANYBODYCON, PATH, Wine prefixes");
     rc->add_option("--timeout", r->timeout, "stop AnyBodyCon after S seconds (0: no limit)")
-        ->check(CLI::NonNegativeNumber)->capture_default_str();
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     rc->add_option("--study", r->study, "the AnyBodyStudy the operations run on")->capture_default_str();
     auto* ref = rc->add_option("--reference", r->reference, "reference pose for the angles, with --from")
-        ->check(CLI::IsMember({"first-frame", "anybody-horizontal", "anybody-vertical"}))->capture_default_str();
+                    ->check(CLI::IsMember({"first-frame", "anybody-horizontal", "anybody-vertical"}))
+                    ->capture_default_str();
     rc->add_option("--fps", r->fps, "frame-rate limit, with --from")->check(CLI::PositiveNumber);
     rc->add_option("--arm-estimate", r->arm_estimate,
                    "with --from, without arm data: none (Wrist/Elbow files hold the neutral posture) or identity "
@@ -493,7 +506,8 @@ CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run) {
         ->check(CLI::IsMember({"none", "identity"}))
         ->capture_default_str();
     rc->add_option("--hand", r->hand, "which hand to solve, with --from")
-        ->check(CLI::IsMember({"right", "left"}))->capture_default_str();
+        ->check(CLI::IsMember({"right", "left"}))
+        ->capture_default_str();
     rc->add_flag("--dry-run", r->dry_run, "print what would be written and run, write and run nothing");
     rc->callback([&run, r, ref] {
         r->reference_given = ref->count() > 0;
@@ -501,13 +515,15 @@ CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run) {
     });
 
     auto* res = group->add_subcommand(
-        "results", "List or extract what AnyBody gave back: an AnyBodyCon console log, an AnyBody output file or a "
-                   "saved study output (.anydata.h5)");
+        "results",
+        "List or extract what AnyBody gave back: an AnyBodyCon console log, an AnyBody output file or a "
+        "saved study output (.anydata.h5)");
     auto q = std::make_shared<ResultsArgs>();
     res->add_option("FILE", q->file, "console log, output file (AnyOutputFile) or .anydata.h5")->required();
     auto* list = res->add_flag("--list", q->list, "list every value or series with its type and shape (the default)");
-    auto* ser = res->add_option("--series", q->series, "model paths of the series to extract (Main.Study.Output.X, "
-                                                       "Output.X or X; references are followed)");
+    auto* ser = res->add_option("--series", q->series,
+                                "model paths of the series to extract (Main.Study.Output.X, "
+                                "Output.X or X; references are followed)");
     res->add_option("--csv", q->csv, "write the extracted series to this CSV (default: standard output)")->needs(ser);
     list->excludes(ser);
     res->callback([&run, q] { run = [q] { return run_results(*q); }; });

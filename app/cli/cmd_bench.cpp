@@ -7,31 +7,31 @@
 #include "commands.hpp"
 #include "render_job.hpp"
 
-#include "formats/bvh/bvh_reader.hpp"
-#include "formats/bvh/bvh_export.hpp"
-#include "formats/bvh/bvh_writer.hpp"
 #include "bench/bench_bvh.hpp"
+#include "formats/bvh/bvh_export.hpp"
+#include "formats/bvh/bvh_reader.hpp"
+#include "formats/bvh/bvh_writer.hpp"
 #include "formats/gltf/gltf.hpp"
+#include "formats/leap/leap_recording.hpp"
+#include "formats/take/take_file.hpp"
+#include "render/image.hpp"
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
-#include "formats/take/take_file.hpp"
-#include "formats/leap/leap_recording.hpp"
-#include "render/image.hpp"
 #include "util/error.hpp"
 
-#include <algorithm>
-#include <chrono>
-#include <cstdlib>
-#include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <fcntl.h>
 #include <spawn.h>
-#include <thread>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <thread>
 
 extern char** environ;
 
@@ -43,17 +43,15 @@ struct BenchArgs {
     std::string recording = std::string(ROSEMOTION_SOURCE_DIR) + "/assets/pinch-57fps.json.lz";
     std::string walk = std::string(ROSEMOTION_SOURCE_DIR) + "/tests/data/corpus/bvh/pymo_walk.bvh";
     std::string workdir;
-    std::string take;   // the take `convert` and `render --frame` are timed on (default: the generated one)
-    std::string open;   // a take whose opening into a FrameStore is timed first (e.g. a 1-hour one)
+    std::string take;  // the take `convert` and `render --frame` are timed on (default: the generated one)
+    std::string open;  // a take whose opening into a FrameStore is timed first (e.g. a 1-hour one)
     int bvh_frames = 72000;
     double min_seconds = 1.0;
     bool skip_assimp = false;
     bool skip_bvh = false;
 };
 
-double now_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // Runs a program (argument vector, no shell) with its output discarded;
 // returns the wall time, or -1 if it could not run or failed.
@@ -117,7 +115,8 @@ void bench_gltf(const BenchArgs& a, const Take& take, const std::string& dir) {
     std::printf("\nglTF: %s solved, %d frames, %zu joints\n", a.recording.c_str(), m.frames, m.skeleton.joints.size());
     GltfExportInfo info;
     std::size_t glb_size = 0;
-    const double t_glb = seconds_per_call([&] { glb_size = format_gltf(m, opt, {}, &info).glb.size(); }, a.min_seconds / 4);
+    const double t_glb =
+        seconds_per_call([&] { glb_size = format_gltf(m, opt, {}, &info).glb.size(); }, a.min_seconds / 4);
     GltfOptions sk = opt;
     sk.skeleton_only = true;
     std::size_t sk_size = 0;
@@ -126,15 +125,19 @@ void bench_gltf(const BenchArgs& a, const Take& take, const std::string& dir) {
     const std::string out = dir + "/pinch.glb";
     const double t_write = seconds_per_call([&] { write_gltf(out, m, opt); }, a.min_seconds / 4);
     const double t_solve = seconds_per_call([&] { solve(take, SolveOptions{}); }, a.min_seconds / 4);
-    std::printf("  skinned GLB      %8.2f ms to build + serialise, %8.2f ms written (fsync'd); %zu bytes (%d vertices, "
-                "%d triangles)\n", t_glb * 1e3, t_write * 1e3, glb_size, info.vertices, info.triangles);
+    std::printf(
+        "  skinned GLB      %8.2f ms to build + serialise, %8.2f ms written (fsync'd); %zu bytes (%d vertices, "
+        "%d triangles)\n",
+        t_glb * 1e3, t_write * 1e3, glb_size, info.vertices, info.triangles);
     std::printf("  skeleton-only    %8.2f ms, %zu bytes\n", t_sk * 1e3, sk_size);
     std::printf("  .gltf + .bin     %zu + %zu bytes\n", split.json.size(), split.bin.size());
-    std::printf("  take -> GLB      %8.2f ms (solve %.2f ms + written GLB)\n", (t_solve + t_write) * 1e3, t_solve * 1e3);
+    std::printf("  take -> GLB      %8.2f ms (solve %.2f ms + written GLB)\n", (t_solve + t_write) * 1e3,
+                t_solve * 1e3);
     // A long take: the recording repeated to 20x its frames.
     Motion big = m;
     std::vector<double> times = opt.times_s;
-    const double span = m.frames > 1 ? opt.times_s.back() + (opt.times_s.back() - opt.times_s.front()) / (m.frames - 1) : 1;
+    const double span =
+        m.frames > 1 ? opt.times_s.back() + (opt.times_s.back() - opt.times_s.front()) / (m.frames - 1) : 1;
     for (int rep = 1; rep < 20; ++rep) {
         big.values.insert(big.values.end(), m.values.begin(), m.values.end());
         for (double t : opt.times_s) times.push_back(t + rep * span);
@@ -224,8 +227,10 @@ std::string self_exe() {
 // is the fairer figure when other work shares the cores (the load average is
 // printed beside).
 void bench_commands(const std::string& take, const std::string& dir) {
-    std::printf("whole commands on %s (best of 3; load average %.2f; this process %.0f MB when they start, "
-                "included in a child's max RSS):\n", take.c_str(), load_average(), proc_status_mb("VmHWM:"));
+    std::printf(
+        "whole commands on %s (best of 3; load average %.2f; this process %.0f MB when they start, "
+        "included in a child's max RSS):\n",
+        take.c_str(), load_average(), proc_status_mb("VmHWM:"));
     struct Cmd {
         const char* label;
         std::vector<std::string> argv;
@@ -233,8 +238,10 @@ void bench_commands(const std::string& take, const std::string& dir) {
     };
     const std::vector<Cmd> cmds = {
         {"convert TAKE out.bvh", {self_exe(), "convert", take, dir + "/cmd.bvh"}, 1.0, 300},
-        {"render TAKE --frame 1", {self_exe(), "render", take, "--frame", "1", "--out", dir + "/cmd.png", "--quiet"},
-         1.0, 0},
+        {"render TAKE --frame 1",
+         {self_exe(), "render", take, "--frame", "1", "--out", dir + "/cmd.png", "--quiet"},
+         1.0,
+         0},
     };
     for (const Cmd& c : cmds) {
         double best = -1, cpu = 0, rss = 0;
@@ -252,10 +259,12 @@ void bench_commands(const std::string& take, const std::string& dir) {
             continue;
         }
         const bool ok = cpu <= c.goal_s && (c.goal_mb <= 0 || rss <= c.goal_mb);
-        std::printf("  rosemotion %-22s wall %7.1f ms, CPU %7.1f ms, max RSS %6.1f MB   [goal <= %.0f s%s: %s "
-                    "(CPU%s)]\n", c.label, best * 1e3, cpu * 1e3, rss, c.goal_s,
-                    c.goal_mb > 0 ? (", <= " + std::to_string(static_cast<int>(c.goal_mb)) + " MB").c_str() : "",
-                    met(ok), best <= c.goal_s ? "; wall too" : "; wall not, under this load");
+        std::printf(
+            "  rosemotion %-22s wall %7.1f ms, CPU %7.1f ms, max RSS %6.1f MB   [goal <= %.0f s%s: %s "
+            "(CPU%s)]\n",
+            c.label, best * 1e3, cpu * 1e3, rss, c.goal_s,
+            c.goal_mb > 0 ? (", <= " + std::to_string(static_cast<int>(c.goal_mb)) + " MB").c_str() : "", met(ok),
+            best <= c.goal_s ? "; wall too" : "; wall not, under this load");
     }
     std::printf("\n");
 }
@@ -274,11 +283,12 @@ void bench_open(const std::string& path) {
         best = std::min(best, now_s() - t0);
         cpu = std::min(cpu, cpu_now_s() - c0);
     }
-    std::printf("open %s (load average %.2f): %d frames (%.1f min), best of 3 %.0f ms wall, %.0f ms CPU, store %.0f MB, "
-                "process peak RSS %.0f MB (%.0f MB before)   [goal 1-hour take <= 1 s, <= 600 MB: %s (CPU)]\n\n",
-                path.c_str(), load_average(), store->frames(), store->duration_s() / 60, best * 1e3, cpu * 1e3,
-                store->memory_bytes() / 1e6, proc_status_mb("VmHWM:"), before,
-                met(cpu <= 1 && proc_status_mb("VmHWM:") <= 600));
+    std::printf(
+        "open %s (load average %.2f): %d frames (%.1f min), best of 3 %.0f ms wall, %.0f ms CPU, store %.0f MB, "
+        "process peak RSS %.0f MB (%.0f MB before)   [goal 1-hour take <= 1 s, <= 600 MB: %s (CPU)]\n\n",
+        path.c_str(), load_average(), store->frames(), store->duration_s() / 60, best * 1e3, cpu * 1e3,
+        store->memory_bytes() / 1e6, proc_status_mb("VmHWM:"), before,
+        met(cpu <= 1 && proc_status_mb("VmHWM:") <= 600));
 }
 
 // ---- end to end: raw frames -> FrameStore -> TrackCache -> angles -> file ---------
@@ -300,10 +310,11 @@ void bench_pipeline(const Take& take, const std::string& path) {
                 std::filesystem::file_size(path) / 1e6);
     std::shared_ptr<const FrameStore> store;
     const double t_open = best_of(3, [&] { store = read_frame_store(path); });
-    std::printf("  open take -> FrameStore      %8.1f ms, %6.1f MB held; x6 for 1 hour: %.2f s, %.0f MB   "
-                "[goal 1 hour <= 1 s, <= 600 MB: %s]\n",
-                t_open * 1e3, store->memory_bytes() / 1e6, 6 * t_open, 6 * store->memory_bytes() / 1e6,
-                met(6 * t_open <= 1 && 6 * store->memory_bytes() / 1e6 <= 600));
+    std::printf(
+        "  open take -> FrameStore      %8.1f ms, %6.1f MB held; x6 for 1 hour: %.2f s, %.0f MB   "
+        "[goal 1 hour <= 1 s, <= 600 MB: %s]\n",
+        t_open * 1e3, store->memory_bytes() / 1e6, 6 * t_open, 6 * store->memory_bytes() / 1e6,
+        met(6 * t_open <= 1 && 6 * store->memory_bytes() / 1e6 <= 600));
     std::shared_ptr<TrackCache> cache;
     const double t_cache = best_of(3, [&] { cache = TrackCache::build(*store); });
     std::printf("  FrameStore -> TrackCache     %8.1f ms, %6.1f MB held (%.2f us a frame)\n", t_cache * 1e3,
@@ -320,10 +331,11 @@ void bench_pipeline(const Take& take, const std::string& path) {
     opt.reference = ReferenceMode::FirstFrame;
     const std::vector<int> inout(all.begin() + 1200, all.end() - 1200);  // in/out 10 s from either end
     const double t_inout = best_of(3, [&] { solve(*cache, inout, opt); });
-    std::printf("  re-solve from the cache      %8.1f ms after a reference change, %.1f ms after an in/out change "
-                "(best of 3, wall; CPU of both threads %.1f ms a solve, mean; load average %.2f)   "
-                "[goal <= 100 ms: %s]\n", t_resolve * 1e3, t_inout * 1e3, cpu_resolve * 1e3, load_average(),
-                met(std::max(t_resolve, t_inout) <= 0.1));
+    std::printf(
+        "  re-solve from the cache      %8.1f ms after a reference change, %.1f ms after an in/out change "
+        "(best of 3, wall; CPU of both threads %.1f ms a solve, mean; load average %.2f)   "
+        "[goal <= 100 ms: %s]\n",
+        t_resolve * 1e3, t_inout * 1e3, cpu_resolve * 1e3, load_average(), met(std::max(t_resolve, t_inout) <= 0.1));
     // Live capture: one push per arriving frame.
     auto live = TrackCache::create();
     const double t0 = now_s();
@@ -349,15 +361,17 @@ void bench_pipeline(const Take& take, const std::string& path) {
         double c4 = now_s();
         t_read = c1 - c0, t_track = c2 - c1, t_angles = c3 - c2, t_file = c4 - c3;
     });
-    std::printf("  take -> BVH (rotation)       %8.1f ms = read %.0f + track %.0f + angles %.0f + BVH file %.0f ms "
-                "(last run)   [goal `convert` <= 1 s: %s; its RSS: /usr/bin/time -v rosemotion convert]\n",
-                t_e2e * 1e3, t_read * 1e3, t_track * 1e3, t_angles * 1e3, t_file * 1e3, met(t_e2e <= 1));
+    std::printf(
+        "  take -> BVH (rotation)       %8.1f ms = read %.0f + track %.0f + angles %.0f + BVH file %.0f ms "
+        "(last run)   [goal `convert` <= 1 s: %s; its RSS: /usr/bin/time -v rosemotion convert]\n",
+        t_e2e * 1e3, t_read * 1e3, t_track * 1e3, t_angles * 1e3, t_file * 1e3, met(t_e2e <= 1));
 }
 
 int run_bench(const BenchArgs& a) {
-    std::printf("rosemotion bench (%u hardware threads on this machine, load average %.2f at the start; the kernel "
-                "figures are one thread, the re-solve from the cache uses 2 where there are 2)\n\n",
-                std::thread::hardware_concurrency(), load_average());
+    std::printf(
+        "rosemotion bench (%u hardware threads on this machine, load average %.2f at the start; the kernel "
+        "figures are one thread, the re-solve from the cache uses 2 where there are 2)\n\n",
+        std::thread::hardware_concurrency(), load_average());
     Take take = read_leap_recording(a.recording);
     std::string dir = a.workdir.empty() ? std::filesystem::temp_directory_path().string() + "/rosemotion-bench-" +
                                               std::to_string(getpid())
@@ -393,14 +407,16 @@ int run_bench(const BenchArgs& a) {
             return passes * static_cast<double>(track.frames()) / el;
         };
         double fps_fast = measure([](const HandTrack& t, const std::array<Mat3, kHandNodes>& r,
-                                     std::vector<double>& o) { solve_angles(t, r, o); }, fast);
+                                     std::vector<double>& o) { solve_angles(t, r, o); },
+                                  fast);
         double fps_plain = measure(solve_angles_reference, plain);
         double worst = 0;
         for (std::size_t i = 0; i < fast.size(); ++i) worst = std::max(worst, std::fabs(fast[i] - plain[i]));
-        std::printf("  %-19s fast %12.0f frames/s   plain %10.0f frames/s   (x%.2f)   max |fast-plain| %.2e deg   "
-                    "[target >= 1,000,000 frames/s at <= 1e-6 deg: %s]\n",
-                    to_string(mode), fps_fast, fps_plain, fps_fast / fps_plain, worst,
-                    fps_fast >= 1e6 && worst <= 1e-6 ? "met" : "NOT met");
+        std::printf(
+            "  %-19s fast %12.0f frames/s   plain %10.0f frames/s   (x%.2f)   max |fast-plain| %.2e deg   "
+            "[target >= 1,000,000 frames/s at <= 1e-6 deg: %s]\n",
+            to_string(mode), fps_fast, fps_plain, fps_fast / fps_plain, worst,
+            fps_fast >= 1e6 && worst <= 1e-6 ? "met" : "NOT met");
     }
     bench_pipeline(take, long_take);
     bench_gltf(a, take, dir);
@@ -429,9 +445,10 @@ int run_bench(const BenchArgs& a) {
             std::printf("  assimp info: could not run (is assimp-utils installed? scripts/setup.sh installs it)\n");
         } else {
             double mbs = b.mb / best;
-            std::printf("  assimp info %.3f s = %.1f MB/s (whole command)   ours/assimp read x%.1f   "
-                        "[target >= 10x: %s]\n",
-                        best, mbs, b.read_mb_s / mbs, b.read_mb_s / mbs >= 10 ? "met" : "NOT met");
+            std::printf(
+                "  assimp info %.3f s = %.1f MB/s (whole command)   ours/assimp read x%.1f   "
+                "[target >= 10x: %s]\n",
+                best, mbs, b.read_mb_s / mbs, b.read_mb_s / mbs >= 10 ? "met" : "NOT met");
         }
     }
     if (a.workdir.empty()) std::filesystem::remove_all(dir);
@@ -453,13 +470,15 @@ int run_bench_render(const RenderBenchArgs& a) {
         print_error("--size %s: expected WxH", a.size.c_str());
         return 2;
     }
-    std::string dir = std::filesystem::temp_directory_path().string() + "/rosemotion-bench-render-" +
-                      std::to_string(getpid());
+    std::string dir =
+        std::filesystem::temp_directory_path().string() + "/rosemotion-bench-render-" + std::to_string(getpid());
     std::filesystem::create_directories(dir);
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    std::printf("rosemotion bench render: %s at %dx%d, %u hardware threads, load average %.2f at the start\n"
-                "  (wall times suffer when other work shares the cores; CPU times, llvmpipe's threads included, "
-                "do not)\n", a.recording.c_str(), w, h, cores, load_average());
+    std::printf(
+        "rosemotion bench render: %s at %dx%d, %u hardware threads, load average %.2f at the start\n"
+        "  (wall times suffer when other work shares the cores; CPU times, llvmpipe's threads included, "
+        "do not)\n",
+        a.recording.c_str(), w, h, cores, load_average());
 
     // Batch: the `render --frames` loop (one context, PNGs encoded on a worker
     // thread while the next frame renders), set-up excluded.
@@ -467,21 +486,24 @@ int run_bench_render(const RenderBenchArgs& a) {
     BatchTiming only = time_batch_render(a.recording, w, h, dir, false, a.png_level, 1 << 30);
     double c1 = cpu_now_s();
     std::printf("  GL: %s\n", only.gl.c_str());
-    std::printf("  render + read-back only      %4d frames in %6.3f s = %6.1f frames/s (%.1f ms a frame)\n", only.images,
-                only.seconds, only.images / only.seconds, 1e3 * only.seconds / only.images);
+    std::printf("  render + read-back only      %4d frames in %6.3f s = %6.1f frames/s (%.1f ms a frame)\n",
+                only.images, only.seconds, only.images / only.seconds, 1e3 * only.seconds / only.images);
     BatchTiming batch = time_batch_render(a.recording, w, h, dir, true, a.png_level, 1 << 30);
     double c2 = cpu_now_s();
     std::uintmax_t bytes = 0;
     for (auto& e : std::filesystem::directory_iterator(dir)) bytes += e.file_size();
-    std::printf("  batch to PNG (zlib level %d)  %4d PNGs   in %6.3f s = %6.1f PNG/s   (%.0f kB each)   "
-                "[target >= 30 PNG/s: %s]\n",
-                a.png_level, batch.images, batch.seconds, batch.images / batch.seconds,
-                bytes / 1024.0 / std::max(batch.images, 1), batch.images / batch.seconds >= 30 ? "met" : "NOT met");
+    std::printf(
+        "  batch to PNG (zlib level %d)  %4d PNGs   in %6.3f s = %6.1f PNG/s   (%.0f kB each)   "
+        "[target >= 30 PNG/s: %s]\n",
+        a.png_level, batch.images, batch.seconds, batch.images / batch.seconds,
+        bytes / 1024.0 / std::max(batch.images, 1), batch.images / batch.seconds >= 30 ? "met" : "NOT met");
     // CPU per PNG (set-up of each run included, so an upper bound): what
     // the cores could do if nothing else ran.
     double cpu_png = (c2 - c1) / batch.images, cpu_frame = (c1 - c0) / only.images;
-    std::printf("  CPU time: %.1f ms a frame rendered, %.1f ms a PNG (render + encode, all threads) = %.0f PNG/s "
-                "on %u idle cores\n", 1e3 * cpu_frame, 1e3 * cpu_png, cores / cpu_png, cores);
+    std::printf(
+        "  CPU time: %.1f ms a frame rendered, %.1f ms a PNG (render + encode, all threads) = %.0f PNG/s "
+        "on %u idle cores\n",
+        1e3 * cpu_frame, 1e3 * cpu_png, cores / cpu_png, cores);
     // One PNG encoding on this thread, for the split.
     {
         render::Image img = render::read_png(dir + "/frame_000001.png");
@@ -501,7 +523,8 @@ int run_bench_render(const RenderBenchArgs& a) {
         for (int i = 0; i < a.runs; ++i) {
             double cpu = 0;
             double s = time_program({self_exe(), "render", a.recording, "--frame", "60", "--size", a.size, "--out",
-                                     dir + "/one.png", "--quiet"}, &cpu);
+                                     dir + "/one.png", "--quiet"},
+                                    &cpu);
             if (s >= 0) t.push_back(s), c.push_back(cpu);
         }
         if (cold) unsetenv("MESA_SHADER_CACHE_DISABLE");
@@ -515,15 +538,17 @@ int run_bench_render(const RenderBenchArgs& a) {
     if (warm.empty() || cold.empty()) {
         std::printf("  one invocation: `rosemotion render` failed\n");
     } else {
-        std::printf("  one `rosemotion render --frame 60 --size %s` (%d runs): median %.0f ms, best %.0f ms   "
-                    "[target <= 300 ms: %s]\n",
-                    a.size.c_str(), a.runs, 1e3 * warm[warm.size() / 2], 1e3 * warm.front(),
-                    warm[warm.size() / 2] <= 0.3 ? "met" : "NOT met");
+        std::printf(
+            "  one `rosemotion render --frame 60 --size %s` (%d runs): median %.0f ms, best %.0f ms   "
+            "[target <= 300 ms: %s]\n",
+            a.size.c_str(), a.runs, 1e3 * warm[warm.size() / 2], 1e3 * warm.front(),
+            warm[warm.size() / 2] <= 0.3 ? "met" : "NOT met");
         std::printf("    CPU time of a call (user + system, all threads): median %.0f ms\n",
                     1e3 * warm_cpu[warm_cpu.size() / 2]);
-        std::printf("    same without Mesa's shader cache (MESA_SHADER_CACHE_DISABLE=true, shaders JIT-compiled "
-                    "every run): median %.0f ms, CPU %.0f ms\n", 1e3 * cold[cold.size() / 2],
-                    1e3 * cold_cpu[cold_cpu.size() / 2]);
+        std::printf(
+            "    same without Mesa's shader cache (MESA_SHADER_CACHE_DISABLE=true, shaders JIT-compiled "
+            "every run): median %.0f ms, CPU %.0f ms\n",
+            1e3 * cold[cold.size() / 2], 1e3 * cold_cpu[cold_cpu.size() / 2]);
     }
     std::filesystem::remove_all(dir);
     return 0;
@@ -532,21 +557,26 @@ int run_bench_render(const RenderBenchArgs& a) {
 }  // namespace
 
 void add_bench_command(CLI::App& app, CommandRunner& run) {
-    auto* cmd = app.add_subcommand("bench", "Measure the solver, the BVH reader and writer and the glTF export (prints figures)");
+    auto* cmd = app.add_subcommand(
+        "bench", "Measure the solver, the BVH reader and writer and the glTF export (prints figures)");
     auto a = std::make_shared<BenchArgs>();
     cmd->add_option("--recording", a->recording, "Leap recording for the solver")->capture_default_str();
     cmd->add_option("--walk", a->walk, "BVH whose frames are repeated for the 40 MB file")->capture_default_str();
     cmd->add_option("--bvh-frames", a->bvh_frames, "frames in the generated BVH")->capture_default_str();
     cmd->add_option("--seconds", a->min_seconds, "minimum measuring time per solver figure")->capture_default_str();
     cmd->add_option("--workdir", a->workdir, "keep the generated BVH in this folder");
-    cmd->add_option("--open", a->open, "first time opening this take into a FrameStore, as the editor opens it "
-                                       "(e.g. a 1-hour take: goal <= 1 s, <= 600 MB)")->check(CLI::ExistingFile);
-    cmd->add_option("--take", a->take, "take on which whole `convert` and `render --frame` commands are timed "
-                                       "(default: the generated 10-minute take)");
+    cmd->add_option("--open", a->open,
+                    "first time opening this take into a FrameStore, as the editor opens it "
+                    "(e.g. a 1-hour take: goal <= 1 s, <= 600 MB)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--take", a->take,
+                    "take on which whole `convert` and `render --frame` commands are timed "
+                    "(default: the generated 10-minute take)");
     cmd->add_flag("--no-assimp", a->skip_assimp, "do not time assimp");
     cmd->add_flag("--no-bvh", a->skip_bvh, "skip the 40 MB BVH read/write figures");
-    auto* rcmd = cmd->add_subcommand("render", "Measure headless rendering: batch PNG/s and one `render` call's wall "
-                                                "time (prints figures)");
+    auto* rcmd = cmd->add_subcommand("render",
+                                     "Measure headless rendering: batch PNG/s and one `render` call's wall "
+                                     "time (prints figures)");
     auto r = std::make_shared<RenderBenchArgs>();
     rcmd->add_option("--recording", r->recording, "recording to draw")->capture_default_str();
     rcmd->add_option("--size", r->size, "picture size WxH")->capture_default_str();

@@ -12,13 +12,13 @@
 #include "capture/synthetic.hpp"
 #include "formats/take/take_file.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
-#include <unistd.h>
 
 namespace rosemotion::app {
 
@@ -26,15 +26,13 @@ namespace {
 
 struct CaptureBenchArgs {
     double seconds = 60;
-    double reader_seconds = 0;   // 0: min(seconds, 5)
+    double reader_seconds = 0;  // 0: min(seconds, 5)
     int readers = 4;
     double rate_hz = 1000;
     std::string workdir;
 };
 
-double now_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 double percentile(std::vector<double> v, double p) {
     if (v.empty()) return 0;
@@ -121,7 +119,8 @@ LiveRun run_live(double rate_hz, std::int64_t frames, int readers, bool continuo
     out.work_p99_ns = rec.capture_work().percentile_ns(0.99);
     out.work_max_ns = static_cast<double>(rec.capture_work().max_ns());
     for (int i = 0; i < readers; ++i) {
-        out.reader_ms.insert(out.reader_ms.end(), lat[static_cast<std::size_t>(i)].begin(), lat[static_cast<std::size_t>(i)].end());
+        out.reader_ms.insert(out.reader_ms.end(), lat[static_cast<std::size_t>(i)].begin(),
+                             lat[static_cast<std::size_t>(i)].end());
         out.reads += reads[static_cast<std::size_t>(i)];
         out.torn += torn[static_cast<std::size_t>(i)];
     }
@@ -131,9 +130,9 @@ LiveRun run_live(double rate_hz, std::int64_t frames, int readers, bool continuo
 // Over 100 lines: four independent sections printed in order, each a block.
 int run_bench_capture(const CaptureBenchArgs& a) {
     namespace fs = std::filesystem;
-    std::string dir = a.workdir.empty() ? fs::temp_directory_path().string() + "/rosemotion-bench-capture-" +
-                                              std::to_string(getpid())
-                                        : a.workdir;
+    std::string dir = a.workdir.empty()
+                          ? fs::temp_directory_path().string() + "/rosemotion-bench-capture-" + std::to_string(getpid())
+                          : a.workdir;
     fs::create_directories(dir);
     const auto frames = static_cast<std::int64_t>(a.seconds * a.rate_hz);
     std::printf("rosemotion bench capture: synthetic right hand (mix) at %g Hz for %g s = %lld frames\n\n", a.rate_hz,
@@ -149,24 +148,29 @@ int run_bench_capture(const CaptureBenchArgs& a) {
         const double worst = r.ring_ms.empty() ? 0 : *std::max_element(r.ring_ms.begin(), r.ring_ms.end());
         const double per_hand = bytes / static_cast<double>(std::max<std::int64_t>(1, r.hand_frames));
         std::printf("real time (%s):\n", path.c_str());
-        std::printf("  frames      %lld from the source, %lld recorded, %lld dropped in %.2f s (%.1f frames/s)   "
-                    "[target: 0 dropped: %s]\n",
-                    static_cast<long long>(r.from_source), static_cast<long long>(r.recorded),
-                    static_cast<long long>(r.dropped), r.wall_s, static_cast<double>(r.recorded) / r.wall_s,
-                    r.dropped == 0 && r.recorded == frames ? "met" : "NOT met");
-        std::printf("  latency     source -> consumer p50 %.3f ms, p99 %.3f ms, max %.3f ms   [target p99 <= 2 ms: %s]\n",
-                    p50, p99, worst, p99 <= 2.0 ? "met" : "NOT met");
-        std::printf("  size        %.0f bytes for %lld hand frames = %.1f bytes per recorded hand frame   "
-                    "[target <= 1200: %s]\n",
-                    bytes, static_cast<long long>(r.hand_frames), per_hand, per_hand <= 1200 ? "met" : "NOT met");
+        std::printf(
+            "  frames      %lld from the source, %lld recorded, %lld dropped in %.2f s (%.1f frames/s)   "
+            "[target: 0 dropped: %s]\n",
+            static_cast<long long>(r.from_source), static_cast<long long>(r.recorded),
+            static_cast<long long>(r.dropped), r.wall_s, static_cast<double>(r.recorded) / r.wall_s,
+            r.dropped == 0 && r.recorded == frames ? "met" : "NOT met");
+        std::printf(
+            "  latency     source -> consumer p50 %.3f ms, p99 %.3f ms, max %.3f ms   [target p99 <= 2 ms: %s]\n", p50,
+            p99, worst, p99 <= 2.0 ? "met" : "NOT met");
+        std::printf(
+            "  size        %.0f bytes for %lld hand frames = %.1f bytes per recorded hand frame   "
+            "[target <= 1200: %s]\n",
+            bytes, static_cast<long long>(r.hand_frames), per_hand, per_hand <= 1200 ? "met" : "NOT met");
     }
 
     // ---- 1b. readers of the latest frame: what they cost the capture thread
     {
         const double rs = a.reader_seconds > 0 ? a.reader_seconds : std::min(a.seconds, 5.0);
         const auto n = static_cast<std::int64_t>(rs * a.rate_hz);
-        std::printf("\nlive readers (%g Hz for %g s each, recording a take; capture-thread time per frame = poll "
-                    "returned -> published and queued):\n", a.rate_hz, rs);
+        std::printf(
+            "\nlive readers (%g Hz for %g s each, recording a take; capture-thread time per frame = poll "
+            "returned -> published and queued):\n",
+            a.rate_hz, rs);
         std::printf("  %-28s %10s %10s %10s %12s %12s %8s %14s\n", "readers", "work mean", "work p99", "work max",
                     "ring p99", "reader p99", "drops", "reads/s");
         struct Row {
@@ -184,10 +188,12 @@ int run_bench_capture(const CaptureBenchArgs& a) {
                         r.work_mean_ns * 1e-3, r.work_p99_ns * 1e-3, r.work_max_ns * 1e-3, percentile(r.ring_ms, 0.99),
                         row.readers ? percentile(r.reader_ms, 0.99) : 0.0, static_cast<long long>(r.dropped),
                         static_cast<double>(r.reads) / r.wall_s);
-            if (row.readers && r.torn) std::printf("  !! %lld inconsistent frames seen by readers\n", static_cast<long long>(r.torn));
+            if (row.readers && r.torn)
+                std::printf("  !! %lld inconsistent frames seen by readers\n", static_cast<long long>(r.torn));
         }
-        std::printf("  (work p99/max: upper bucket edges of a 9 %% histogram; reader p99: source -> reader copy; "
-                    "on a machine with fewer free cores than threads the readers compete for CPU, not for locks)\n");
+        std::printf(
+            "  (work p99/max: upper bucket edges of a 9 %% histogram; reader p99: source -> reader copy; "
+            "on a machine with fewer free cores than threads the readers compete for CPU, not for locks)\n");
     }
 
     // ---- 2. take writing alone: encode + append + chunked writes + close
@@ -213,9 +219,10 @@ int run_bench_capture(const CaptureBenchArgs& a) {
         const double wall = now_s() - t0;
         const double take_s = static_cast<double>(n) / a.rate_hz;
         const double mb = static_cast<double>(fs::file_size(path)) / 1e6;
-        std::printf("take writer: %lld frames (%.1f s of take at %g Hz, %.1f MB) written in %.3f s = %.0fx real time, "
-                    "%.0f MB/s\n",
-                    static_cast<long long>(n), take_s, a.rate_hz, mb, wall, take_s / wall, mb / wall);
+        std::printf(
+            "take writer: %lld frames (%.1f s of take at %g Hz, %.1f MB) written in %.3f s = %.0fx real time, "
+            "%.0f MB/s\n",
+            static_cast<long long>(n), take_s, a.rate_hz, mb, wall, take_s / wall, mb / wall);
     }
 
     // ---- 3. the whole pipeline without pacing
@@ -240,9 +247,10 @@ int run_bench_capture(const CaptureBenchArgs& a) {
         const double wall = now_s() - t0;
         const std::int64_t got = rec.last_recording() ? rec.last_recording()->frames_recorded : 0;
         const double take_s = static_cast<double>(got) / a.rate_hz;
-        std::printf("pipeline without pacing (synthesis included): %lld frames in %.3f s = %.0f frames/s = %.1fx "
-                    "real time at %g Hz\n",
-                    static_cast<long long>(got), wall, static_cast<double>(got) / wall, take_s / wall, a.rate_hz);
+        std::printf(
+            "pipeline without pacing (synthesis included): %lld frames in %.3f s = %.0f frames/s = %.1fx "
+            "real time at %g Hz\n",
+            static_cast<long long>(got), wall, static_cast<double>(got) / wall, take_s / wall, a.rate_hz);
     }
     if (a.workdir.empty()) fs::remove_all(dir);
     return 0;
@@ -251,12 +259,14 @@ int run_bench_capture(const CaptureBenchArgs& a) {
 }  // namespace
 
 void add_bench_capture_command(CLI::App& bench, CommandRunner& run) {
-    auto* cmd = bench.add_subcommand("capture", "Synthetic source at 1 kHz through the recorder: drops, latency, bytes per "
-                                                "hand frame, live readers' overhead, write rate");
+    auto* cmd = bench.add_subcommand("capture",
+                                     "Synthetic source at 1 kHz through the recorder: drops, latency, bytes per "
+                                     "hand frame, live readers' overhead, write rate");
     auto a = std::make_shared<CaptureBenchArgs>();
     cmd->add_option("--seconds", a->seconds, "real-time run length")->check(CLI::PositiveNumber)->capture_default_str();
     cmd->add_option("--rate", a->rate_hz, "synthetic rate, Hz")->check(CLI::Range(1.0, 10000.0))->capture_default_str();
-    cmd->add_option("--reader-seconds", a->reader_seconds, "length of each live-reader run (default: --seconds, at most 5)")
+    cmd->add_option("--reader-seconds", a->reader_seconds,
+                    "length of each live-reader run (default: --seconds, at most 5)")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     cmd->add_option("--readers", a->readers, "reader threads in the live-reader runs")

@@ -8,12 +8,12 @@
 
 #include "edit/edit_file.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <random>
-#include <unistd.h>
 
 namespace rosemotion::app {
 
@@ -28,9 +28,7 @@ struct EditBenchArgs {
     std::string workdir;
 };
 
-double now_s() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 struct Stats {
     double p50 = 0, p99 = 0, max = 0;
@@ -166,8 +164,8 @@ int run_bench_edit(const EditBenchArgs& a) {
         t0 = now_s();
         auto g = EditFile::open_with_source(dir + "/open.rmedit", timeline, f->source(), o);
         double reopen_s = now_s() - t0;
-        std::printf("  save (compaction, temp + rename)   %8.2f ms -> %.1f KiB; open compacted %8.2f ms\n", save_s * 1e3,
-                    static_cast<double>(compact) / 1024, reopen_s * 1e3);
+        std::printf("  save (compaction, temp + rename)   %8.2f ms -> %.1f KiB; open compacted %8.2f ms\n",
+                    save_s * 1e3, static_cast<double>(compact) / 1024, reopen_s * 1e3);
 
         // ---- 3. memory of the history ---------------------------------------------------
         std::printf("\nmemory (what the commands hold for undo; frames are never copied):\n");
@@ -204,14 +202,20 @@ int run_bench_edit(const EditBenchArgs& a) {
 }  // namespace
 
 void add_bench_edit_command(CLI::App& bench, CommandRunner& run) {
-    auto* cmd = bench.add_subcommand("edit", "Edit commands on a 1-hour 120 Hz take: cut, undo and redo with the journal, "
-                                             "opening and saving an edit, history memory");
+    auto* cmd = bench.add_subcommand("edit",
+                                     "Edit commands on a 1-hour 120 Hz take: cut, undo and redo with the journal, "
+                                     "opening and saving an edit, history memory");
     auto a = std::make_shared<EditBenchArgs>();
     cmd->add_option("--frames", a->frames, "source frames")->check(CLI::Range(10000, 100000000))->capture_default_str();
     cmd->add_option("--rate", a->rate_hz, "frame rate, Hz")->check(CLI::PositiveNumber)->capture_default_str();
-    cmd->add_option("--steps", a->steps, "cuts, undos and redos timed")->check(CLI::Range(1, 5000))->capture_default_str();
-    cmd->add_option("--journal", a->journal, "journal lines of the edit opened")->check(CLI::Range(1, 1000000))->capture_default_str();
-    cmd->add_option("--source", a->source, "also hash this file (a real take) and print the rate")->check(CLI::ExistingFile);
+    cmd->add_option("--steps", a->steps, "cuts, undos and redos timed")
+        ->check(CLI::Range(1, 5000))
+        ->capture_default_str();
+    cmd->add_option("--journal", a->journal, "journal lines of the edit opened")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    cmd->add_option("--source", a->source, "also hash this file (a real take) and print the rate")
+        ->check(CLI::ExistingFile);
     cmd->add_option("--workdir", a->workdir, "keep the edit files in this folder (default: a temporary one, removed)");
     cmd->callback([&run, a] { run = [a] { return run_bench_edit(*a); }; });
 }

@@ -4,17 +4,17 @@
 #include "formats/input.hpp"
 #include "interpolation.hpp"
 
-#include "solve/angles.hpp"
-#include "formats/csv/angles_csv.hpp"
+#include "edit/edit_input.hpp"
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
+#include "formats/csv/angles_csv.hpp"
+#include "formats/gltf/gltf.hpp"
+#include "formats/take/take_file.hpp"
+#include "solve/angles.hpp"
+#include "solve/solver.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
-#include "formats/gltf/gltf.hpp"
-#include "solve/solver.hpp"
-#include "formats/take/take_file.hpp"
-#include "edit/edit_input.hpp"
 
 #include <cctype>
 #include <cstdio>
@@ -49,17 +49,16 @@ bool parse_range(const std::string& s, int& first, int& last) {
 
 namespace {
 
-
 struct ConvertArgs {
     std::string in, out, reference = "first-frame", channels = "rotation", range, hand = "right", to;
     double fps = 0;
-    bool reference_given = false;   // --reference on the command line (the default differs for --to anybody)
-    bool hand_given = false;        // --hand on the command line (an edit's own setting is the default)
+    bool reference_given = false;  // --reference on the command line (the default differs for --to anybody)
+    bool hand_given = false;       // --hand on the command line (an edit's own setting is the default)
     // glTF
     bool skeleton_only = false;
-    double unit_scale = 0;          // metres per input length unit; 0: Leap mm, or the BVH guess
+    double unit_scale = 0;  // metres per input length unit; 0: Leap mm, or the BVH guess
     std::string up = "auto";
-    std::string arm_estimate = "none";   // without arm data: "none" (not measured) or "identity"
+    std::string arm_estimate = "none";  // without arm data: "none" (not measured) or "identity"
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -71,8 +70,10 @@ bool prepare_anybody_dir(const std::string& dir) {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-        print_error("%s exists and is not a folder (--to anybody writes a folder of "
-                    "interpolation files)", dir.c_str());
+        print_error(
+            "%s exists and is not a folder (--to anybody writes a folder of "
+            "interpolation files)",
+            dir.c_str());
         return false;
     }
     return true;
@@ -105,8 +106,9 @@ int write_gltf_out(const ConvertArgs& a, const Motion& m, GltfOptions& opt, cons
                      info.dropped_frames);
     std::string files = a.out;
     if (lower_ext(a.out) == ".gltf")
-        files += " + " + (std::filesystem::path(a.out).parent_path() /
-                          (std::filesystem::path(a.out).stem().string() + ".bin")).string();
+        files += " + " +
+                 (std::filesystem::path(a.out).parent_path() / (std::filesystem::path(a.out).stem().string() + ".bin"))
+                     .string();
     std::printf("%s: %s -> %s (glTF 2.0: %d joints, %d keys over %.3f s, %d rotation + %d translation channels, ",
                 a.in.c_str(), what.c_str(), files.c_str(), info.joints, info.keys,
                 info.key_times.empty() ? 0.0 : static_cast<double>(info.key_times.back()), info.rotation_channels,
@@ -159,7 +161,7 @@ int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int 
     }
     InterpolationSet set = make_interpolation_files(q);
     if (!prepare_anybody_dir(a.out)) return 2;
-    CreatedDirectories made(a.out);   // removed again when the write fails (a full disk)
+    CreatedDirectories made(a.out);  // removed again when the write fails (a full disk)
     write_files_together(a.out, set.files);
     made.keep();
     std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(), set.frames,
@@ -235,7 +237,7 @@ int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const
     const int accepted = r.frames();
     const double fps = r.fps;
     if (out_kind == OutKind::Bvh) {
-        write_solved_bvh(a.out, r, channels);   // streamed: values and text a block of frames at a time
+        write_solved_bvh(a.out, r, channels);  // streamed: values and text a block of frames at a time
     } else {
         const JointAngles angles =
             angles_of(r, a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured);
@@ -277,8 +279,10 @@ int run_convert(ConvertArgs a) {
     }
     auto mode = parse_reference_mode(a.reference);
     if (!mode) {
-        print_error("--reference %s: expected first-frame, anybody-horizontal or "
-                    "anybody-vertical", a.reference.c_str());
+        print_error(
+            "--reference %s: expected first-frame, anybody-horizontal or "
+            "anybody-vertical",
+            a.reference.c_str());
         return 2;
     }
     if (out_kind == OutKind::Anybody) return convert_to_anybody(a, *mode, first, last, edit);
@@ -308,25 +312,33 @@ int run_convert(ConvertArgs a) {
 }  // namespace
 
 void add_convert_command(CLI::App& app, CommandRunner& run) {
-    auto* cmd = app.add_subcommand("convert", "Convert a recording or BVH file to BVH, a CSV angle table, glTF 2.0 "
-                                              "(.glb / .gltf) or AnyBody interpolation files");
+    auto* cmd = app.add_subcommand("convert",
+                                   "Convert a recording or BVH file to BVH, a CSV angle table, glTF 2.0 "
+                                   "(.glb / .gltf) or AnyBody interpolation files");
     auto a = std::make_shared<ConvertArgs>();
-    cmd->add_option("IN", a->in, "Leap recording (.json, .json.lz, JSON lines), take (.take), BVH file or edit (.rmedit: "
-                                 "its current clip's in/out range)")->required();
-    cmd->add_option("OUT", a->out, "output file (the extension picks the format: .bvh, .csv, .glb, or .gltf with a "
-                                   ".bin of the same stem beside it) or, with --to anybody, a folder")->required();
-    cmd->add_option("--to", a->to, "output format: bvh, csv or anybody (Finger1..5, Wrist, Elbow, TimeSeries and "
-                                   "FingerLength .any files into the folder OUT)")
+    cmd->add_option("IN", a->in,
+                    "Leap recording (.json, .json.lz, JSON lines), take (.take), BVH file or edit (.rmedit: "
+                    "its current clip's in/out range)")
+        ->required();
+    cmd->add_option("OUT", a->out,
+                    "output file (the extension picks the format: .bvh, .csv, .glb, or .gltf with a "
+                    ".bin of the same stem beside it) or, with --to anybody, a folder")
+        ->required();
+    cmd->add_option("--to", a->to,
+                    "output format: bvh, csv or anybody (Finger1..5, Wrist, Elbow, TimeSeries and "
+                    "FingerLength .any files into the folder OUT)")
         ->check(CLI::IsMember({"bvh", "csv", "anybody"}));
     auto* reference = cmd->add_option("--reference", a->reference,
                                       "reference pose for the angles (default for --to anybody: anybody-horizontal)")
-        ->check(CLI::IsMember({"first-frame", "anybody-horizontal", "anybody-vertical"}))
-        ->capture_default_str();
-    cmd->add_option("--channels", a->channels, "channels of a recording's BVH or glTF: rotation (root 6, joints 3) or "
-                                               "position (6 everywhere; glTF: a translation channel on every joint)")
+                          ->check(CLI::IsMember({"first-frame", "anybody-horizontal", "anybody-vertical"}))
+                          ->capture_default_str();
+    cmd->add_option("--channels", a->channels,
+                    "channels of a recording's BVH or glTF: rotation (root 6, joints 3) or "
+                    "position (6 everywhere; glTF: a translation channel on every joint)")
         ->check(CLI::IsMember({"rotation", "position"}))
         ->capture_default_str();
-    cmd->add_option("--fps", a->fps, "frame-rate limit: keep a frame when it is more than 1/F s after the last kept one")
+    cmd->add_option("--fps", a->fps,
+                    "frame-rate limit: keep a frame when it is more than 1/F s after the last kept one")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--range", a->range, "keep accepted frames A..B (1-based, inclusive)");
     cmd->add_option("--arm-estimate", a->arm_estimate,
@@ -335,15 +347,20 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
                     "identity-arm estimate)")
         ->check(CLI::IsMember({"none", "identity"}))
         ->capture_default_str();
-    auto* hand = cmd->add_option("--hand", a->hand, "which hand to solve (an edit: its own setting by default)")->check(CLI::IsMember({"right", "left"}))->capture_default_str();
-    cmd->add_flag("--skeleton-only", a->skeleton_only, "glTF: joints and animation only, without the generated skinned "
-                                                       "tube mesh (one tapered capsule per bone)");
-    cmd->add_option("--unit-scale", a->unit_scale, "glTF: metres per input length unit (default: 0.001 for a Leap "
-                                                   "recording; for a BVH a guess from its size and joint names, which "
-                                                   "convert prints: mm, cm, inch, CMU unit or m)")
+    auto* hand = cmd->add_option("--hand", a->hand, "which hand to solve (an edit: its own setting by default)")
+                     ->check(CLI::IsMember({"right", "left"}))
+                     ->capture_default_str();
+    cmd->add_flag("--skeleton-only", a->skeleton_only,
+                  "glTF: joints and animation only, without the generated skinned "
+                  "tube mesh (one tapered capsule per bone)");
+    cmd->add_option("--unit-scale", a->unit_scale,
+                    "glTF: metres per input length unit (default: 0.001 for a Leap "
+                    "recording; for a BVH a guess from its size and joint names, which "
+                    "convert prints: mm, cm, inch, CMU unit or m)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--up", a->up, "glTF: up axis of a BVH input; glTF is +Y up, a Z-up file is turned -90 deg about X "
-                                   "(auto: Y unless a body's head lies along +Z)")
+    cmd->add_option("--up", a->up,
+                    "glTF: up axis of a BVH input; glTF is +Y up, a Z-up file is turned -90 deg about X "
+                    "(auto: Y unless a body's head lies along +Z)")
         ->check(CLI::IsMember({"auto", "y", "z"}))
         ->capture_default_str();
     cmd->callback([&run, a, reference, hand] {

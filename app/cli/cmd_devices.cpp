@@ -56,11 +56,10 @@ Probe probe(capture::FrameSource& src, int timeout_ms) {
     }
     try {
         src.close();
-    } catch (...) {
-    }
+    } catch (...) {}
     src.take_events();
-    p.what = p.reachable ? src.device() : (last_error.empty() ? "no answer within " + std::to_string(timeout_ms) + " ms"
-                                                              : last_error);
+    p.what = p.reachable ? src.device()
+                         : (last_error.empty() ? "no answer within " + std::to_string(timeout_ms) + " ms" : last_error);
     return p;
 }
 
@@ -84,14 +83,16 @@ int run_devices(const DevicesArgs& a) {
         std::printf("LeapC:      %s (%s layout)\n", lib.path.c_str(), lib.layout.c_str());
         auto src = capture::make_leapc_source(lib.path);
         Probe p = probe(*src, a.timeout_ms);
-        std::printf("            tracking service: %s%s\n", p.reachable ? "connected, " : "not reachable: ", p.what.c_str());
+        std::printf("            tracking service: %s%s\n",
+                    p.reachable ? "connected, " : "not reachable: ", p.what.c_str());
         service = service || p.reachable;
     }
     {
         capture::SourceSettings ss;
         auto src = capture::make_source(a.ws, ss);
         Probe p = probe(*src, a.timeout_ms);
-        std::printf("WebSocket:  %s: %s%s\n", a.ws.c_str(), p.reachable ? "reachable, " : "not reachable: ", p.what.c_str());
+        std::printf("WebSocket:  %s: %s%s\n", a.ws.c_str(),
+                    p.reachable ? "reachable, " : "not reachable: ", p.what.c_str());
         service = service || p.reachable;
     }
     std::printf("verdict:    %s\n", capture::presence_message(usb, service).c_str());
@@ -101,8 +102,9 @@ int run_devices(const DevicesArgs& a) {
         capture::UsbMonitor mon;
         std::string why;
         auto print = [](bool arrived, const capture::UsbLeapDevice& d) {
-            std::printf("%s %s (%04x:%04x) at bus %d address %d\n", arrived ? "plugged in:" : "unplugged: ", d.name.c_str(),
-                        d.vendor_id, d.product_id, d.bus, d.address);
+            std::printf("%s %s (%04x:%04x) at bus %d address %d\n",
+                        arrived ? "plugged in:" : "unplugged: ", d.name.c_str(), d.vendor_id, d.product_id, d.bus,
+                        d.address);
             std::fflush(stdout);
         };
         if (!mon.start(print, why)) {
@@ -118,7 +120,8 @@ int run_devices(const DevicesArgs& a) {
         sigaction(SIGINT, &sa, nullptr);
         sigaction(SIGTERM, &sa, nullptr);
         const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.watch_s);
-        while (!g_stop && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        while (!g_stop && std::chrono::steady_clock::now() < end)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
         mon.stop();
     }
     return 0;

@@ -50,7 +50,8 @@ std::string describe_bvh_hands(const Skeleton& sk) {
         if (j.end_site || l.find("hand") == std::string::npos || finger_of(l) >= 0 || l.ends_with("end") ||
             l.ends_with("_nub"))
             continue;
-        if (j.parent >= 0 && lower_base(sk.joints[static_cast<std::size_t>(j.parent)].name).find("hand") != std::string::npos)
+        if (j.parent >= 0 &&
+            lower_base(sk.joints[static_cast<std::size_t>(j.parent)].name).find("hand") != std::string::npos)
             continue;
         bool fingers[5] = {false, false, false, false, false};
         int joints = 0;
@@ -66,13 +67,19 @@ std::string describe_bvh_hands(const Skeleton& sk) {
         int n = 0;
         for (bool b : fingers) n += b;
         const int side = render::body_side_of(j.name);
-        out += std::string(out.empty() ? "" : "; ") + (side < 0 ? "left" : side > 0 ? "right" : "a") + " hand (" + j.name +
-               ") with " + (n == 0 ? "no fingers" : std::to_string(n) + (n == 1 ? " finger, " : " fingers, ") +
-                                                        std::to_string(joints) + (joints == 1 ? " finger joint" : " finger joints"));
+        out += std::string(out.empty() ? "" : "; ") +
+               (side < 0   ? "left"
+                : side > 0 ? "right"
+                           : "a") +
+               " hand (" + j.name + ") with " +
+               (n == 0 ? "no fingers"
+                       : std::to_string(n) + (n == 1 ? " finger, " : " fingers, ") + std::to_string(joints) +
+                             (joints == 1 ? " finger joint" : " finger joints"));
     }
     if (out.empty()) return "none (not a hand skeleton)";
-    return out + " (a body skeleton, not the 27-node hand: angle tables give its own joints; --hand cannot "
-                 "select a hand of it)";
+    return out +
+           " (a body skeleton, not the 27-node hand: angle tables give its own joints; --hand cannot "
+           "select a hand of it)";
 }
 
 // An edit (.rmedit): the header, the source's hash state, then (when the
@@ -91,9 +98,10 @@ int run_info_edit(const std::string& path) {
         std::int64_t bytes = 0;
         const std::uint64_t actual = hash_file(h.source.path, &bytes);
         const bool same = actual == h.source.hash && bytes == h.source.bytes;
-        std::printf("hash:       %s, %s\n", hash_text(h.source.hash).c_str(),
-                    same ? "matches the source" : ("source CHANGED (now " + hash_text(actual) + ", " +
-                                                   std::to_string(bytes) + " bytes)").c_str());
+        std::printf(
+            "hash:       %s, %s\n", hash_text(h.source.hash).c_str(),
+            same ? "matches the source"
+                 : ("source CHANGED (now " + hash_text(actual) + ", " + std::to_string(bytes) + " bytes)").c_str());
     }
     std::fflush(stdout);
     const OpenedEdit e = open_edit_input(path);  // throws InputError for a missing or changed source
@@ -110,8 +118,8 @@ int run_info_edit(const std::string& path) {
         std::printf("%s\n", c.segments().size() > 8 ? " ..." : "");
     }
     const Clip& c = e.clip();
-    std::printf("in/out:     frames %d..%d of the clip (%zu frames)%s\n", c.in() + 1, c.out() + 1, e.source_frames.size(),
-                c.has_in_out() ? "" : " (the whole clip)");
+    std::printf("in/out:     frames %d..%d of the clip (%zu frames)%s\n", c.in() + 1, c.out() + 1,
+                e.source_frames.size(), c.has_in_out() ? "" : " (the whole clip)");
     std::printf("markers:    %zu\n", c.markers().size());
     for (const Marker& m : c.markers())
         std::printf("  #%d \"%s\" at source frame %d (clip frame %d)\n", m.id, m.label.c_str(), m.source_frame + 1,
@@ -171,21 +179,24 @@ int run_info(const std::string& path) {
     if (in.take_file) {
         const TakeFileContents& tf = *in.take_file;
         const TakeMetadata& m = tf.metadata;
-        std::printf("recorded:   %s from %s%s%s\n", m.start_time.empty() ? "?" : m.start_time.c_str(),
-                    m.source.c_str(), m.host.empty() ? "" : " on ", m.host.c_str());
+        std::printf("recorded:   %s from %s%s%s\n", m.start_time.empty() ? "?" : m.start_time.c_str(), m.source.c_str(),
+                    m.host.empty() ? "" : " on ", m.host.c_str());
         std::printf("settings:   hand %s, %s\n", m.hand.c_str(),
                     m.fps_setting > 0 ? ("fps " + std::to_string(m.fps_setting)).c_str() : "every frame kept");
         if (tf.end)
             std::printf("stopped:    %s (%lld frames from the source, %lld recorded, %lld dropped)\n",
                         tf.end->stop_reason.c_str(), static_cast<long long>(tf.end->frames_from_source),
-                        static_cast<long long>(tf.end->frames_recorded), static_cast<long long>(tf.end->frames_dropped));
+                        static_cast<long long>(tf.end->frames_recorded),
+                        static_cast<long long>(tf.end->frames_dropped));
         std::printf("take file:  %s\n", tf.recovery.summary().c_str());
-        if (!tf.events.empty()) std::printf("events:     %zu (first: %s)\n", tf.events.size(), tf.events.front().text.c_str());
+        if (!tf.events.empty())
+            std::printf("events:     %zu (first: %s)\n", tf.events.size(), tf.events.front().text.c_str());
     }
-    std::printf("bases:      %s\n", t.info.bases_reconstructed ? "reconstructed from joint positions (hinge-axis method)"
-                                                               : "from the recording");
-    std::printf("arm:        %s\n", t.info.arm_estimated ? "estimated (no arm data in the recording)"
-                                                         : "from the recording");
+    std::printf("bases:      %s\n", t.info.bases_reconstructed
+                                        ? "reconstructed from joint positions (hinge-axis method)"
+                                        : "from the recording");
+    std::printf("arm:        %s\n",
+                t.info.arm_estimated ? "estimated (no arm data in the recording)" : "from the recording");
     for (auto& w : t.info.warnings) std::printf("warning:    %s\n", w.c_str());
     return 0;
 }
@@ -195,7 +206,9 @@ int run_info(const std::string& path) {
 void add_info_command(CLI::App& app, CommandRunner& run) {
     auto* cmd = app.add_subcommand("info", "Print what a recording, take, BVH or edit file holds");
     auto path = std::make_shared<std::string>();
-    cmd->add_option("FILE", *path, "Leap recording (.json, .json.lz, JSON lines), take (.take), BVH file or edit (.rmedit)")->required();
+    cmd->add_option("FILE", *path,
+                    "Leap recording (.json, .json.lz, JSON lines), take (.take), BVH file or edit (.rmedit)")
+        ->required();
     cmd->callback([&run, path] { run = [path] { return run_info(*path); }; });
 }
 

@@ -6,17 +6,17 @@
 
 #include "capture/recorder.hpp"
 #include "capture/sources.hpp"
-#include "util/error.hpp"
 #include "formats/take/take_file.hpp"
+#include "util/error.hpp"
 
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <vector>
 #include <thread>
-#include <unistd.h>
+#include <vector>
 
 namespace rosemotion::app {
 
@@ -34,7 +34,9 @@ struct RecordArgs {
 };
 
 capture::HandChoice hand_choice(const std::string& s) {
-    return s == "right" ? capture::HandChoice::Right : s == "left" ? capture::HandChoice::Left : capture::HandChoice::Both;
+    return s == "right"  ? capture::HandChoice::Right
+           : s == "left" ? capture::HandChoice::Left
+                         : capture::HandChoice::Both;
 }
 
 // Waits (printing nothing) until the source is open or failed; returns the
@@ -100,7 +102,7 @@ int run_record(const RecordArgs& a) {
     rq.writer.overwrite = a.force;
     rq.max_frames = a.frames;
     rq.max_take_time_s = a.duration_s;
-    rq.stop_source_at_limit = true;   // one take: the source's last events belong in it
+    rq.stop_source_at_limit = true;  // one take: the source's last events belong in it
     rec.start_recording(rq);
 
     struct sigaction sa {};
@@ -115,10 +117,10 @@ int run_record(const RecordArgs& a) {
         }
     } restore;
 
-    rec.start();   // returns at once; the source opens on the capture thread
+    rec.start();  // returns at once; the source opens on the capture thread
     std::uint64_t cursor = 0;
     std::vector<capture::RecorderEvent> pending;
-    if (int rc = wait_until_open(rec, cursor, pending)) return rc;   // nothing written (the take waits for "open")
+    if (int rc = wait_until_open(rec, cursor, pending)) return rc;  // nothing written (the take waits for "open")
 
     const bool tty = isatty(2);
     using clock = std::chrono::steady_clock;
@@ -134,11 +136,12 @@ int run_record(const RecordArgs& a) {
         const capture::RecorderStats s = rec.stats();
         const std::int64_t recorded = s.take_frames;
         // The live line shows the recent rate, the final one the average.
-        const double rate = final ? (wall > 0 ? static_cast<double>(recorded) / wall : 0)
-                                  : since > 0 ? static_cast<double>(recorded - status_frames) / since : 0;
+        const double rate = final       ? (wall > 0 ? static_cast<double>(recorded) / wall : 0)
+                            : since > 0 ? static_cast<double>(recorded - status_frames) / since
+                                        : 0;
         char line[256];
-        std::snprintf(line, sizeof line, "recording %s: %lld frames, %.1f fps, %lld dropped, %s, %.1f s",
-                      a.out.c_str(), static_cast<long long>(recorded), rate, static_cast<long long>(s.take_dropped),
+        std::snprintf(line, sizeof line, "recording %s: %lld frames, %.1f fps, %lld dropped, %s, %.1f s", a.out.c_str(),
+                      static_cast<long long>(recorded), rate, static_cast<long long>(s.take_dropped),
                       to_string(s.capture.tracker), wall);
         if (a.quiet && !final) return;
         if (tty) {
@@ -207,8 +210,9 @@ int run_record(const RecordArgs& a) {
 }  // namespace
 
 void add_record_command(CLI::App& app, CommandRunner& run) {
-    auto* cmd = app.add_subcommand("record", "Record a take from a live source, the synthetic hand or a replay "
-                                             "(Ctrl-C stops cleanly)");
+    auto* cmd = app.add_subcommand("record",
+                                   "Record a take from a live source, the synthetic hand or a replay "
+                                   "(Ctrl-C stops cleanly)");
     auto a = std::make_shared<RecordArgs>();
     cmd->add_option("--source", a->source,
                     "synthetic[:MOTION] (mix, fist, taps, wrist, pronation, thumb, rest), replay:FILE, leapc or "
@@ -217,8 +221,9 @@ void add_record_command(CLI::App& app, CommandRunner& run) {
     cmd->add_option("--out", a->out, "the take file to write (.take)")->required();
     cmd->add_option("--duration", a->duration_s, "stop after S seconds of take time")->check(CLI::PositiveNumber);
     cmd->add_option("--frames", a->frames, "stop after N recorded frames")->check(CLI::PositiveNumber);
-    cmd->add_option("--fps", a->fps, "frame-rate setting: keep a frame with the chosen hand when it is more than 1/F s "
-                                     "after the last kept one (default: keep every frame)")
+    cmd->add_option("--fps", a->fps,
+                    "frame-rate setting: keep a frame with the chosen hand when it is more than 1/F s "
+                    "after the last kept one (default: keep every frame)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--hand", a->hand, "which hands to record")
         ->check(CLI::IsMember({"right", "left", "both"}))
@@ -226,11 +231,13 @@ void add_record_command(CLI::App& app, CommandRunner& run) {
     cmd->add_option("--rate", a->rate_hz, "synthetic: frames per second (up to 10000)")->capture_default_str();
     cmd->add_option("--seed", a->seed, "synthetic: seed of the motion's variations")->capture_default_str();
     cmd->add_flag("--as-fast-as-possible", a->fast, "synthetic and replay: no real-time pacing");
-    cmd->add_option("--speed", a->speed, "replay: speed factor (2 = twice as fast)")->check(CLI::PositiveNumber)
+    cmd->add_option("--speed", a->speed, "replay: speed factor (2 = twice as fast)")
+        ->check(CLI::PositiveNumber)
         ->capture_default_str();
     cmd->add_flag("--loop", a->loop, "replay: start again at the end (stop with Ctrl-C, --duration or --frames)");
-    cmd->add_option("--leapc-library", a->leapc_library, "leapc: path of libLeapC.so (default: $LEAPC_LIBRARY, "
-                                                         "$LEAPSDK_INSTALL_LOCATION, the usual install places)");
+    cmd->add_option("--leapc-library", a->leapc_library,
+                    "leapc: path of libLeapC.so (default: $LEAPC_LIBRARY, "
+                    "$LEAPSDK_INSTALL_LOCATION, the usual install places)");
     cmd->add_flag("--force", a->force, "replace OUT if it exists");
     cmd->add_flag("--quiet", a->quiet, "no status line or events, only the summary");
     cmd->callback([&run, a] { run = [a] { return run_record(*a); }; });

@@ -2,8 +2,8 @@
 
 #include "formats/input.hpp"
 
-#include "solve/angles.hpp"
 #include "formats/csv/angles_csv.hpp"
+#include "solve/angles.hpp"
 #include "util/error.hpp"
 
 #include <cstdio>

@@ -3,9 +3,9 @@
 // `anybody run --from`.
 #pragma once
 
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
 #include "solve/angles.hpp"
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
@@ -19,11 +19,11 @@ namespace rosemotion::app {
 struct InterpolationRequest {
     std::string in;
     ReferenceMode reference = ReferenceMode::AnyBodyHorizontal;
-    bool reference_given = false;   ///< on the command line (a BVH keeps its stored angles; we say so)
+    bool reference_given = false;  ///< on the command line (a BVH keeps its stored angles; we say so)
     HandType hand = HandType::Right;
-    double fps = 0;                 ///< frame-rate limit, 0 = none
-    int first = 0, last = 0;        ///< 1-based inclusive range, 0 = open
-    std::string range_text;         ///< as typed, for the header notes
+    double fps = 0;           ///< frame-rate limit, 0 = none
+    int first = 0, last = 0;  ///< 1-based inclusive range, 0 = open
+    std::string range_text;   ///< as typed, for the header notes
     /// An edit's source and clip frames (convert of an .rmedit): when `store`
     /// is set, `in` is not read; the solve runs over `source_frames`.
     std::shared_ptr<const FrameStore> store;
@@ -41,8 +41,8 @@ InterpolationRequest interpolation_request(const std::string& in, ReferenceMode 
 struct InterpolationSet {
     std::vector<NamedText> files;
     int frames = 0;
-    std::string reference;          ///< what the angles are relative to, for messages
-    std::string summary;            ///< e.g. "412 of 431 frames accepted (right hand, ...)"
+    std::string reference;  ///< what the angles are relative to, for messages
+    std::string summary;    ///< e.g. "412 of 431 frames accepted (right hand, ...)"
 };
 
 /// Loads the input, solves it (or takes a BVH's stored angles) and formats

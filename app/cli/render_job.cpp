@@ -113,8 +113,8 @@ int render_sheet(const SceneInputs& in, const RenderArgs& a, const Plan& plan) {
     if (layout.width > 16384 || layout.height > 16384)
         return usage("the contact sheet would be %s pixels; use a smaller --size or fewer cells",
                      std::to_string(layout.width) + "x" + std::to_string(layout.height));
-    const Framing framing = frame_view(in, plan.view, view_camera(plan.view), plan.frames,
-                                       static_cast<double>(plan.width) / plan.height);
+    const Framing framing =
+        frame_view(in, plan.view, view_camera(plan.view), plan.frames, static_cast<double>(plan.width) / plan.height);
     HeadlessRenderer gl(layout.width, layout.height, !a.no_antialias);
     std::string name = fs::path(a.input).filename().string();
     char head[512], grid[64] = "";
@@ -122,8 +122,8 @@ int render_sheet(const SceneInputs& in, const RenderArgs& a, const Plan& plan) {
         std::snprintf(grid, sizeof grid, "  \xC2\xB7  grid %g%s%s", framing.grid_spacing,
                       in.main.unit().empty() ? "" : " ", in.main.unit().c_str());
     std::snprintf(head, sizeof head, "%s  \xC2\xB7  %zu of %d frames  \xC2\xB7  %s view%s", name.c_str(),
-                  plan.frames.size(), in.main.frames(), a.camera.empty() ? a.view.c_str() : ("camera " + a.camera).c_str(),
-                  grid);
+                  plan.frames.size(), in.main.frames(),
+                  a.camera.empty() ? a.view.c_str() : ("camera " + a.camera).c_str(), grid);
     draw_contact_sheet(gl.renderer, in, plan.view, framing, layout, plan.frames, head);
     write_png(a.out, gl.grab(), a.png_level);
     if (!a.quiet)
@@ -135,8 +135,8 @@ int render_sheet(const SceneInputs& in, const RenderArgs& a, const Plan& plan) {
 
 int render_plan(const SceneInputs& in, const RenderArgs& a, const Plan& plan) {
     if (plan.kind == Plan::Sheet) return render_sheet(in, a, plan);
-    const Framing framing = frame_view(in, plan.view, view_camera(plan.view), plan.frames,
-                                       static_cast<double>(plan.width) / plan.height);
+    const Framing framing =
+        frame_view(in, plan.view, view_camera(plan.view), plan.frames, static_cast<double>(plan.width) / plan.height);
     HeadlessRenderer gl(plan.width, plan.height, !a.no_antialias);
     const Viewport vp{0, 0, plan.width, plan.height};
     if (plan.kind == Plan::Single) {
@@ -193,8 +193,10 @@ int parse_view_args(const RenderArgs& a, Plan& plan) {
         double az = 0, el = 0, dist = 0;
         if ((parts.size() != 2 && parts.size() != 3) || !parse_double(parts[0], az) || !parse_double(parts[1], el) ||
             el < -90 || el > 90 || (parts.size() == 3 && (!parse_double(parts[2], dist) || dist <= 0)))
-            return usage("--camera %s: expected AZ,EL[,DIST] (degrees, elevation -90..90; distance > 0 in scene "
-                         "units)", a.camera);
+            return usage(
+                "--camera %s: expected AZ,EL[,DIST] (degrees, elevation -90..90; distance > 0 in scene "
+                "units)",
+                a.camera);
         v.orbit = ViewOptions::Orbit{az, el};
         if (parts.size() == 3) v.distance = dist;
     }
@@ -203,10 +205,14 @@ int parse_view_args(const RenderArgs& a, Plan& plan) {
         v.reference = parse_reference_mode(a.reference);
         if (!v.reference)
             return usage("--reference %s: expected first-frame, anybody-horizontal or anybody-vertical", a.reference);
-        if (a.ghost != "reference") return usage("--reference %s chooses the pose --ghost reference draws; add --ghost reference", a.reference);
+        if (a.ghost != "reference")
+            return usage("--reference %s chooses the pose --ghost reference draws; add --ghost reference", a.reference);
     }
-    if (a.trail_window_s < 0) return usage("--trail-window %s: expected seconds >= 0", std::to_string(a.trail_window_s));
-    v.ghost = a.ghost.empty() ? GhostSource::None : a.ghost == "reference" ? GhostSource::Reference : GhostSource::Animation;
+    if (a.trail_window_s < 0)
+        return usage("--trail-window %s: expected seconds >= 0", std::to_string(a.trail_window_s));
+    v.ghost = a.ghost.empty()          ? GhostSource::None
+              : a.ghost == "reference" ? GhostSource::Reference
+                                       : GhostSource::Animation;
     v.trail_joint = a.trail;
     v.trail_window_s = a.trail_window_s;
     v.labels = a.labels;
@@ -224,7 +230,8 @@ int choose_frames(const RenderArgs& a, const Animation& anim, Plan& plan) {
         return usage("%s: the input has %s", what, std::to_string(n) + " frames (1.." + std::to_string(n) + ")");
     };
     if (a.frame) {
-        if (*a.frame < 1 || *a.frame > n) return range_error("--frame " + std::to_string(*a.frame) + " is out of range");
+        if (*a.frame < 1 || *a.frame > n)
+            return range_error("--frame " + std::to_string(*a.frame) + " is out of range");
         plan.frames = {*a.frame - 1};
         return 0;
     }
@@ -257,9 +264,11 @@ int choose_frames(const RenderArgs& a, const Animation& anim, Plan& plan) {
     plan.frames = series_frames(first - 1, last - 1, step);
     std::error_code ec;
     if (fs::exists(a.out, ec) && !fs::is_directory(a.out, ec))
-        return usage("--out %s exists and is not a folder (--frames writes frame_NNNNNN.png files into a "
-                     "folder)", a.out);
-    return 0;   // render_plan creates the folder (and removes it again if the series fails)
+        return usage(
+            "--out %s exists and is not a folder (--frames writes frame_NNNNNN.png files into a "
+            "folder)",
+            a.out);
+    return 0;  // render_plan creates the folder (and removes it again if the series fails)
 }
 
 }  // namespace
@@ -270,7 +279,8 @@ int run_render(const RenderArgs& a) {
                 (!a.frames.empty() && a.sheet.empty() ? 1 : 0);
     if (modes == 0) return usage("choose what to draw: --frame N, --time T, --frames A:B[:STEP] or --sheet CxR%s", "");
     if (modes > 1)
-        return usage("--frame, --time, --frames and --sheet exclude each other (--frames A:B may narrow a --sheet)%s", "");
+        return usage("--frame, --time, --frames and --sheet exclude each other (--frames A:B may narrow a --sheet)%s",
+                     "");
     if (int rc = parse_view_args(a, plan)) return rc;
     if (a.out.empty()) return usage("--out is required%s", "");
 

@@ -13,18 +13,18 @@ namespace rosemotion::app {
 
 struct RenderArgs {
     std::string input;
-    std::optional<int> frame;          ///< 1-based
+    std::optional<int> frame;  ///< 1-based
     std::optional<double> time_s;
-    std::string frames;                ///< "A:B[:STEP]" (1-based, inclusive)
-    std::string sheet;                 ///< "CxR"
+    std::string frames;  ///< "A:B[:STEP]" (1-based, inclusive)
+    std::string sheet;   ///< "CxR"
     std::string out;
-    std::string size;                  ///< "WxH"
+    std::string size;  ///< "WxH"
     std::string view = "front";
-    std::string camera;                ///< "AZ,EL[,DIST]"
+    std::string camera;  ///< "AZ,EL[,DIST]"
     bool ortho = false;
-    std::string reference;             ///< first-frame | anybody-horizontal | anybody-vertical
-    std::string ghost;                 ///< "reference" or a file
-    std::string trail;                 ///< joint name
+    std::string reference;  ///< first-frame | anybody-horizontal | anybody-vertical
+    std::string ghost;      ///< "reference" or a file
+    std::string trail;      ///< joint name
     double trail_window_s = 1.0;
     bool labels = false, no_grid = false, no_axes = false, caption = false, quiet = false;
     bool no_antialias = false;

@@ -100,7 +100,7 @@ void AngleModel::wait() {
 }
 
 void AngleModel::solve(std::vector<int> source_frames, SourceTimeFn time_of) {
-    retire_job();   // a synchronous solve supersedes a background one
+    retire_job();  // a synchronous solve supersedes a background one
     frames_ = std::move(source_frames);
     time_of_ = std::move(time_of);
     result_ = SolveResult{};
@@ -233,11 +233,12 @@ std::vector<RomRow> AngleModel::rom(const std::vector<CurveKey>& keys) const {
 }
 
 std::string AngleModel::rom_csv(const std::vector<CurveKey>& keys) const {
-    std::string out = anybody_ ? "joint,axis,min,max,range (AnyBody values)\n" : "joint,axis,min_deg,max_deg,range_deg\n";
+    std::string out =
+        anybody_ ? "joint,axis,min,max,range (AnyBody values)\n" : "joint,axis,min_deg,max_deg,range_deg\n";
     char b[256];
     for (const RomRow& r : rom(keys)) {
-        std::snprintf(b, sizeof b, "%s,%s,%.3f,%.3f,%.3f\n", node_name(r.key.node).c_str(), axis_name(r.key.axis), r.min,
-                      r.max, r.range());
+        std::snprintf(b, sizeof b, "%s,%s,%.3f,%.3f,%.3f\n", node_name(r.key.node).c_str(), axis_name(r.key.axis),
+                      r.min, r.max, r.range());
         out += b;
     }
     return out;

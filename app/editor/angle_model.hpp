@@ -23,8 +23,8 @@
 #include <memory>
 #include <mutex>
 #include <span>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace rosemotion::editor {
@@ -130,7 +130,7 @@ public:
 private:
     struct Pyramid {
         int block = 1;
-        std::vector<float> lo, hi;   // per block, per curve slot (frames/block x 81)
+        std::vector<float> lo, hi;  // per block, per curve slot (frames/block x 81)
     };
     static double value_of(const SolveResult& r, int f, CurveKey k, bool anybody);
     static void build_levels(const SolveResult& r, std::vector<Pyramid> (&levels)[2]);
@@ -146,7 +146,7 @@ private:
         std::thread thread;
     };
     std::unique_ptr<Job> job_;
-    std::vector<std::unique_ptr<Job>> retired_;   // superseded, still running: joined once done
+    std::vector<std::unique_ptr<Job>> retired_;  // superseded, still running: joined once done
     void retire_job();
 
     std::string path_, error_;
@@ -158,7 +158,7 @@ private:
     SourceTimeFn time_of_;
     SolveResult result_;
     std::vector<double> times_;
-    std::vector<Pyramid> levels_[2];   // [0] degrees, [1] AnyBody values
+    std::vector<Pyramid> levels_[2];  // [0] degrees, [1] AnyBody values
 };
 
 }  // namespace rosemotion::editor

@@ -15,8 +15,8 @@ namespace rosemotion::editor {
 namespace {
 
 constexpr ImU32 kCurveColours[] = {
-    palette::rgba(77, 148, 255), palette::rgba(240, 110, 90),  palette::rgba(96, 200, 130),
-    palette::rgba(220, 170, 60), palette::rgba(180, 120, 230), palette::rgba(80, 200, 210),
+    palette::rgba(77, 148, 255),  palette::rgba(240, 110, 90),  palette::rgba(96, 200, 130),
+    palette::rgba(220, 170, 60),  palette::rgba(180, 120, 230), palette::rgba(80, 200, 210),
     palette::rgba(230, 120, 180), palette::rgba(170, 180, 90),
 };
 ImU32 colour(std::size_t i) { return kCurveColours[i % (sizeof kCurveColours / sizeof kCurveColours[0])]; }
@@ -32,9 +32,12 @@ double nice_step(double span, double n) {
 
 std::string number(double v, double step) {
     char b[32];
-    if (step >= 1) std::snprintf(b, sizeof b, "%.0f", v);
-    else if (step >= 0.1) std::snprintf(b, sizeof b, "%.1f", v);
-    else std::snprintf(b, sizeof b, "%.2f", v);
+    if (step >= 1)
+        std::snprintf(b, sizeof b, "%.0f", v);
+    else if (step >= 0.1)
+        std::snprintf(b, sizeof b, "%.1f", v);
+    else
+        std::snprintf(b, sizeof b, "%.2f", v);
     return std::string(b) == "-0" ? "0" : b;
 }
 
@@ -62,7 +65,7 @@ std::string CurvesPanel::label(const AngleModel& model, CurveKey k) {
     std::string n = model.node_name(k.node);
     for (const char* side : {"Right", "Left"})
         if (n.rfind(side, 0) == 0) n = n.substr(std::char_traits<char>::length(side));
-    if (n.rfind("Hand", 0) == 0 && n.size() > 4) n = n.substr(4);   // "HandIndex2" -> "Index2"
+    if (n.rfind("Hand", 0) == 0 && n.size() > 4) n = n.substr(4);  // "HandIndex2" -> "Index2"
     if (n == "Hand") n = "Wrist";
     if (!n.empty() && std::isdigit(static_cast<unsigned char>(n.back()))) n.insert(n.size() - 1, " ");
     return n + " \xC2\xB7 " + AngleModel::axis_name(k.axis);
@@ -94,8 +97,9 @@ void CurvesPanel::draw_toolbar(AngleModel* model) {
     bool anybody = model->anybody_values();
     if (ImGui::Checkbox("AnyBody values", &anybody)) model->set_anybody_values(anybody);
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Show the values as written into the AnyBody files\n(fingers and wrist negated, elbow "
-                          "pronation = 95 + Z, 2 decimals)");
+        ImGui::SetTooltip(
+            "Show the values as written into the AnyBody files\n(fingers and wrist negated, elbow "
+            "pronation = 95 + Z, 2 decimals)");
     ImGui::SameLine();
     if (ImGui::Button("Joints\xE2\x80\xA6")) ImGui::OpenPopup("##curve-pick");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Choose the joints and axes to plot");
@@ -114,8 +118,10 @@ void CurvesPanel::draw_toolbar(AngleModel* model) {
                     bool on = it != curves.end();
                     ImGui::PushID(node * 3 + axis);
                     if (ImGui::Checkbox(AngleModel::axis_name(axis), &on)) {
-                        if (on) curves.push_back(k);
-                        else curves.erase(it);
+                        if (on)
+                            curves.push_back(k);
+                        else
+                            curves.erase(it);
                     }
                     ImGui::PopID();
                 }
@@ -136,8 +142,8 @@ void CurvesPanel::draw_toolbar(AngleModel* model) {
 // The plot: grid with degree and second labels, the curves (envelope per
 // pixel column, or lines when zoomed in), the playhead, the legend. Over
 // 100 lines: one drawing pass whose parts share the same mappings.
-void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport& transport,
-                            const TimelineGeometry& g, double in_s, double out_s) {
+void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport& transport, const TimelineGeometry& g,
+                            double in_s, double out_s) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const float font = ImGui::GetFontSize();
     const ImVec2 cur = ImGui::GetCursorScreenPos();
@@ -168,8 +174,8 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     const double ystep = nice_step(y1_ - y0_, std::max(2.0, ph / (font * 2.2)));
     for (double v = std::ceil(y0_ / ystep) * ystep; v <= y1_; v += ystep) {
         const float y = std::round(y_of(v)) + 0.5f;
-        dl->AddLine(ImVec2(x0, y), ImVec2(x1, y), std::abs(v) < ystep * 1e-6 ? palette::rgba(90, 95, 105)
-                                                                            : palette::rgba(48, 51, 58));
+        dl->AddLine(ImVec2(x0, y), ImVec2(x1, y),
+                    std::abs(v) < ystep * 1e-6 ? palette::rgba(90, 95, 105) : palette::rgba(48, 51, 58));
         const std::string t = number(v, ystep) + "\xC2\xB0";
         const float tw = ImGui::CalcTextSize(t.c_str()).x;
         dl->AddText(ImVec2(x0 - tw - 8, y - font * 0.5f), palette::kTextDim, t.c_str());
@@ -197,17 +203,18 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     for (std::size_t ci = 0; ci < curves.size(); ++ci) {
         const CurveKey k = curves[ci];
         const ImU32 col = colour(ci);
-        if (fb - fa <= columns) {   // lines through the samples
+        if (fb - fa <= columns) {  // lines through the samples
             std::vector<ImVec2> pts;
             for (int f = fa; f < fb; ++f) {
-                if (!pts.empty() && times[static_cast<std::size_t>(f)] - times[static_cast<std::size_t>(f - 1)] > gap_s) {
+                if (!pts.empty() &&
+                    times[static_cast<std::size_t>(f)] - times[static_cast<std::size_t>(f - 1)] > gap_s) {
                     dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 1.6f);
                     pts.clear();
                 }
                 pts.push_back(ImVec2(g.x_of(times[static_cast<std::size_t>(f)]), y_of(m.value(f, k))));
             }
             if (pts.size() > 1) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 1.6f);
-        } else {   // min..max per pixel column, joined to the previous column's last sample
+        } else {  // min..max per pixel column, joined to the previous column's last sample
             int f = frame_at(g.t0);
             for (int c = 0; c < columns; ++c) {
                 const int f_end = frame_at(g.time_at(x0 + static_cast<float>(c + 1)));
@@ -244,7 +251,7 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     for (const CurveKey& k : curves) {
         char v[32];
         double val = near ? m.value(fcur, k) : 0.0;
-        if (std::abs(val) < 0.005) val = 0;   // no "-0.00"
+        if (std::abs(val) < 0.005) val = 0;  // no "-0.00"
         std::snprintf(v, sizeof v, near ? "  %7.2f\xC2\xB0" : "       \xE2\x80\x93", val);
         texts.push_back(label(m, k) + v);
         lw = std::max(lw, ImGui::CalcTextSize(texts.back().c_str()).x);
@@ -281,8 +288,10 @@ void CurvesPanel::draw(const LayoutRects::Rect& r, AngleModel* model, const Moti
     ImGui::PopStyleColor();
     ImGui::GetWindowDrawList()->AddLine(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y), palette::kBorder);
     draw_toolbar(model);
-    if (model && model->available()) draw_plot(*model, source, transport, g, in_s, out_s);
-    else ImGui::TextDisabled("Joint-angle curves need a Leap recording or take.");
+    if (model && model->available())
+        draw_plot(*model, source, transport, g, in_s, out_s);
+    else
+        ImGui::TextDisabled("Joint-angle curves need a Leap recording or take.");
     ImGui::End();
     if (rom_open) draw_rom(model);
 }
@@ -298,8 +307,8 @@ void CurvesPanel::draw_rom(AngleModel* model) {
         ImGui::End();
         return;
     }
-    ImGui::TextDisabled("%d frames of the in/out range, %s reference%s", model->frames(), to_string(model->options().reference),
-                        model->anybody_values() ? ", AnyBody values" : "");
+    ImGui::TextDisabled("%d frames of the in/out range, %s reference%s", model->frames(),
+                        to_string(model->options().reference), model->anybody_values() ? ", AnyBody values" : "");
     if (ImGui::Button("Copy")) ImGui::SetClipboardText(model->rom_csv(curves).c_str());
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Copy the table as CSV");
     ImGui::SameLine();
@@ -315,7 +324,8 @@ void CurvesPanel::draw_rom(AngleModel* model) {
         }
     }
     if (!rom_message_.empty()) ImGui::TextWrapped("%s", rom_message_.c_str());
-    if (ImGui::BeginTable("##rom", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_ScrollY)) {
+    if (ImGui::BeginTable("##rom", 5,
+                          ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_ScrollY)) {
         ImGui::TableSetupColumn("Joint");
         ImGui::TableSetupColumn("Axis");
         ImGui::TableSetupColumn("Min \xC2\xB0");

@@ -44,7 +44,9 @@ public:
     /// The reference combo in the last frame, and where item i of its
     /// opened list is centred (y, window pixels): scripted tests click there.
     LayoutRects::Rect reference_combo() const { return ref_combo_; }
-    float reference_item_y(int i) const { return ref_combo_.y + ref_combo_.h + item_pad_ + (static_cast<float>(i) + 0.5f) * item_h_; }
+    float reference_item_y(int i) const {
+        return ref_combo_.y + ref_combo_.h + item_pad_ + (static_cast<float>(i) + 0.5f) * item_h_;
+    }
     /// Legend text of a curve, e.g. "Index 2 · X".
     static std::string label(const AngleModel& model, CurveKey k);
     /// The node whose name (for the right hand) ends in `suffix` (e.g. "HandIndex2"); -1 if none.

@@ -40,8 +40,9 @@ int run_edit(const EditArgs& a) {
     if (!(a.time_step_s > 0 && a.time_step_s <= 1)) return usage("--time-step: expected seconds in (0, 1]");
     if (a.frames == 0 || a.frames < -1) return usage("--frames: expected N >= 1");
     if (!a.headless && !display_available())
-        return usage("no display ($DISPLAY and $WAYLAND_DISPLAY are unset); run with --headless --screenshot OUT.png "
-                     "for a picture of the editor");
+        return usage(
+            "no display ($DISPLAY and $WAYLAND_DISPLAY are unset); run with --headless --screenshot OUT.png "
+            "for a picture of the editor");
     if (!a.screenshot.empty()) {
         auto dir = std::filesystem::path(a.screenshot).parent_path();
         if (!dir.empty() && !std::filesystem::is_directory(dir))
@@ -90,16 +91,18 @@ int run_edit(const EditArgs& a) {
 }
 
 void add_edit_command(CLI::App& app, app::CommandRunner& run) {
-    auto* cmd = app.add_subcommand("edit", "Open the editor on a recording, take or BVH (the bundled recording without "
-                                           "FILE); also headless, for screenshots and scripted sessions");
+    auto* cmd = app.add_subcommand("edit",
+                                   "Open the editor on a recording, take or BVH (the bundled recording without "
+                                   "FILE); also headless, for screenshots and scripted sessions");
     auto a = std::make_shared<EditArgs>();
     cmd->add_option("FILE", a->file, "Leap recording (.json, .json.lz, JSON lines), take or BVH file");
     cmd->add_flag("--headless", a->headless, "no window: draw in an OSMesa context with a fixed time step");
     cmd->add_option("--size", a->size, "WxH pixels of the window or headless picture")->capture_default_str();
     cmd->add_option("--frames", a->frames, "stop after N UI frames (headless default: the script's end)");
     cmd->add_option("--screenshot", a->screenshot, "write the last frame's picture to this PNG");
-    cmd->add_option("--script", a->script, "play timed input events from this file (frame, mouse, down, up, click, "
-                                           "wheel, key, text, screenshot, quit; see app/editor/input_script.hpp)");
+    cmd->add_option("--script", a->script,
+                    "play timed input events from this file (frame, mouse, down, up, click, "
+                    "wheel, key, text, screenshot, quit; see app/editor/input_script.hpp)");
     cmd->add_option("--time-step", a->time_step_s, "seconds per UI frame when headless or with --fixed-step")
         ->capture_default_str();
     cmd->add_flag("--fixed-step", a->fixed_step, "window: advance by --time-step per frame instead of real time");

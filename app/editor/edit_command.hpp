@@ -9,14 +9,14 @@
 namespace rosemotion::editor {
 
 struct EditArgs {
-    std::string file;            ///< empty: the bundled recording
+    std::string file;  ///< empty: the bundled recording
     bool headless = false;
     std::string size = "1280x720";
-    int frames = -1;             ///< stop after N frames (-1: window: never; headless: the script's end)
-    std::string screenshot;      ///< PNG of the last frame
-    std::string script;          ///< input script (input_script.hpp)
+    int frames = -1;         ///< stop after N frames (-1: window: never; headless: the script's end)
+    std::string screenshot;  ///< PNG of the last frame
+    std::string script;      ///< input script (input_script.hpp)
     double time_step_s = 1.0 / 60;
-    bool fixed_step = false;     ///< window: fixed time step as headless
+    bool fixed_step = false;  ///< window: fixed time step as headless
 };
 
 /// Runs the editor; returns the exit code (2 bad usage or input, with a

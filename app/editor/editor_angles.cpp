@@ -26,7 +26,7 @@ std::vector<int> EditorApp::range_frames() const {
 // on the timeline). Not during a drag of a handle: once, when it ends.
 void EditorApp::sync_angles() {
     if (!angles_ || !angles_->available()) return;
-    angles_->poll();   // a background solve that finished
+    angles_->poll();  // a background solve that finished
     if (gesture_) return;
     const Clip& c = source_->clip();
     AnglesKey key{c.segments(), c.in(), c.out(), session().current_clip()};

@@ -16,12 +16,12 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 #include <utility>
 
 namespace rosemotion::editor {
@@ -51,9 +51,12 @@ std::string bundled_recording() {
 
 std::string config_dir() {
     fs::path dir;
-    if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x && fs::path(x).is_absolute()) dir = x;
-    else if (const char* h = std::getenv("HOME"); h && *h) dir = fs::path(h) / ".config";
-    else throw std::runtime_error("neither $XDG_CONFIG_HOME nor $HOME is set: no folder for the editor's settings");
+    if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x && fs::path(x).is_absolute())
+        dir = x;
+    else if (const char* h = std::getenv("HOME"); h && *h)
+        dir = fs::path(h) / ".config";
+    else
+        throw std::runtime_error("neither $XDG_CONFIG_HOME nor $HOME is set: no folder for the editor's settings");
     dir /= "rosemotion";
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -79,7 +82,7 @@ EditorApp::EditorApp(std::unique_ptr<EditorHost> host, const std::string& file, 
     if (!prefs_.problem.empty()) edit_message_ = prefs_.problem;
     IMGUI_CHECKVERSION();
     imgui_ = ImGui::CreateContext();
-    ImGui::SetCurrentContext(imgui_);   // CreateContext keeps another editor's context current
+    ImGui::SetCurrentContext(imgui_);  // CreateContext keeps another editor's context current
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = ini_path_.empty() ? nullptr : ini_path_.c_str();  // never the working folder
     io.ConfigWindowsMoveFromTitleBarOnly = true;
@@ -163,7 +166,7 @@ bool EditorApp::edit(const std::function<void(EditSession&)>& change) {
 void EditorApp::edited() {
     source_->set_session(&session());
     lanes_.reset();
-    sync_angles();   // this frame's curves already show the new range
+    sync_angles();  // this frame's curves already show the new range
     const int last = source_->frames() - 1;
     transport_.seek_frame(std::min(transport_.frame(), last), *source_);
     if (viewport_) viewport_->invalidate();

@@ -75,13 +75,13 @@ void save_prefs(const std::string& path, const EditorPrefs& prefs);
 
 /// The readout of the joint picked in the viewport (EditorApp::joint_readout).
 struct JointReadout {
-    std::string name;                        ///< "" when no joint is picked
-    bool present = false;                    ///< the joint is in this frame
-    Vec3 position;                           ///< scene units (mm for hands)
+    std::string name;      ///< "" when no joint is picked
+    bool present = false;  ///< the joint is in this frame
+    Vec3 position;         ///< scene units (mm for hands)
     bool has_angles = false;
-    std::array<double, 3> angles_deg{};      ///< X, Y, Z in the curves' reference (AnyBody values when that toggle is on)
+    std::array<double, 3> angles_deg{};  ///< X, Y, Z in the curves' reference (AnyBody values when that toggle is on)
     std::string why_no_angles;
-    double confidence = 0;                   ///< the frame's tracking confidence (0..1)
+    double confidence = 0;  ///< the frame's tracking confidence (0..1)
 };
 
 /// What the timeline's lanes draw, per clip position, gathered once per
@@ -89,10 +89,10 @@ struct JointReadout {
 /// arrays instead of asking the clip every UI frame).
 struct TimelineLanes {
     std::vector<double> time_s;
-    std::vector<float> confidence;       ///< 0 where no hand is tracked
-    std::vector<int> run_starts;         ///< positions where presence changes (first: 0)
+    std::vector<float> confidence;  ///< 0 where no hand is tracked
+    std::vector<int> run_starts;    ///< positions where presence changes (first: 0)
     std::vector<unsigned char> run_present;
-    double tracked_percent = 0;          ///< of the clip's positions with a hand
+    double tracked_percent = 0;  ///< of the clip's positions with a hand
 };
 
 class EditorApp {
@@ -264,14 +264,14 @@ private:
     std::unique_ptr<render::Renderer> renderer_;
     std::unique_ptr<ClipSource> source_;
     std::shared_ptr<const MotionSourceTimeline> source_timeline_;
-    std::unique_ptr<EditSession> session_;     // before the first save
-    std::unique_ptr<EditFile> edit_file_;      // after it
+    std::unique_ptr<EditSession> session_;  // before the first save
+    std::unique_ptr<EditFile> edit_file_;   // after it
     std::string edit_message_;
     int drag_marker_ = -1, popup_marker_ = -1;
     bool gesture_ = false;  // a handle drag is one history step  // marker being dragged / renamed
     char marker_label_[128] = {};
     std::vector<LayoutRects::Rect> history_rows_;
-    int shown_done_ = -1, shown_total_ = -1;   // the history list's state when last scrolled
+    int shown_done_ = -1, shown_total_ = -1;  // the history list's state when last scrolled
     std::unique_ptr<Viewport3D> viewport_;
     Transport transport_;
     std::optional<ScriptPlayer> player_;
@@ -282,13 +282,13 @@ private:
     bool quit_ = false, help_open_ = false, scrubbing_ = false, capture_on_quit_ = false;
     double view_t0_ = 0, view_t1_ = -1;  // the timeline's visible time range; t1 < 0: the whole take
     double fps_smoothed_ = 0;
-    std::unique_ptr<TimelineLanes> lanes_;   // null: to gather again
+    std::unique_ptr<TimelineLanes> lanes_;  // null: to gather again
     // Per SOURCE frame, gathered when the file opens; a clip's lanes are
     // copied from them segment by segment (flat loops, no virtual calls).
     std::vector<double> file_time_s_;
     std::vector<float> file_confidence_;
     std::unique_ptr<TimelineLanes> build_lanes() const;
-    std::shared_ptr<AngleModel> angles_;   // curves_panel.hpp, export_panel.hpp
+    std::shared_ptr<AngleModel> angles_;  // curves_panel.hpp, export_panel.hpp
     std::unique_ptr<CurvesPanel> curves_;
     std::unique_ptr<ExportPanel> export_;
     bool curves_shown_ = false;  // View > Joint-angle curves

@@ -29,7 +29,7 @@ struct BenchArgs {
     std::string take;       ///< the take that plays (10 min, 120 Hz)
     std::string long_take;  ///< the 1-hour take (scrub, cut, RSS)
     std::string size = "1280x720";
-    int frames = 600;       ///< UI frames timed while playing
+    int frames = 600;  ///< UI frames timed while playing
     int curves = 5;
 };
 
@@ -118,8 +118,8 @@ int run_bench_editor(const BenchArgs& a) {
     {
         double start_ms = 0;
         auto app = open_editor(bundled_recording(), w, h, 0, &start_ms);
-        std::printf("%-44s %7.1f ms  (goal <= 500 ms: %s)  [%s]\n", "start to first frame, bundled recording",
-                    start_ms, start_ms <= 500 ? "met" : "NOT met", app->host().description().c_str());
+        std::printf("%-44s %7.1f ms  (goal <= 500 ms: %s)  [%s]\n", "start to first frame, bundled recording", start_ms,
+                    start_ms <= 500 ? "met" : "NOT met", app->host().description().c_str());
     }
     if (!a.take.empty()) {
         double start_ms = 0;
@@ -127,7 +127,7 @@ int run_bench_editor(const BenchArgs& a) {
         std::printf("%-44s %7.1f ms  (%d frames, %.0f s)\n", "start to first frame, playing take", start_ms,
                     app->source().frames(), app->source().duration_s());
         app->set_script(InputScript::parse("key SPACE\n", "play"));
-        for (int i = 0; i < 5; ++i) app->frame();   // shaders, fonts, first textures
+        for (int i = 0; i < 5; ++i) app->frame();  // shaders, fonts, first textures
         std::vector<double> ms;
         for (int i = 0; i < a.frames; ++i) {
             const double t0 = now_ms();
@@ -181,16 +181,20 @@ int run_bench_editor(const BenchArgs& a) {
 }  // namespace
 
 void add_bench_editor_command(CLI::App& bench, app::CommandRunner& run) {
-    auto* cmd = bench.add_subcommand("editor", "The editor headless (OSMesa): start to first frame, UI frame time "
-                                               "while a take plays with curves, scrubbing, cut and undo, RSS");
+    auto* cmd = bench.add_subcommand("editor",
+                                     "The editor headless (OSMesa): start to first frame, UI frame time "
+                                     "while a take plays with curves, scrubbing, cut and undo, RSS");
     auto a = std::make_shared<BenchArgs>();
-    cmd->add_option("--take", a->take, "a take that plays (e.g. 10 minutes at 120 Hz: rosemotion record --source "
-                                       "synthetic:mix --rate 120 --duration 600 ...)")
+    cmd->add_option("--take", a->take,
+                    "a take that plays (e.g. 10 minutes at 120 Hz: rosemotion record --source "
+                    "synthetic:mix --rate 120 --duration 600 ...)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--long-take", a->long_take, "a long take (1 hour at 120 Hz) to scrub, cut and measure RSS with")
         ->check(CLI::ExistingFile);
     cmd->add_option("--size", a->size, "WxH pixels")->capture_default_str();
-    cmd->add_option("--frames", a->frames, "UI frames timed while playing")->check(CLI::Range(10, 100000))->capture_default_str();
+    cmd->add_option("--frames", a->frames, "UI frames timed while playing")
+        ->check(CLI::Range(10, 100000))
+        ->capture_default_str();
     cmd->add_option("--curves", a->curves, "curves shown")->check(CLI::Range(0, 20))->capture_default_str();
     cmd->callback([&run, a] { run = [a] { return run_bench_editor(*a); }; });
 }

@@ -108,8 +108,8 @@ void EditorApp::install(Loaded l) {
         session_.reset();
         edit_file_ = std::move(l.edit);
         source_timeline_ = std::move(l.timeline);
-        edit_message_ = edit_file_->warnings().empty() ? "Opened the edit " + edit_file_->path()
-                                                       : edit_file_->warnings().front();
+        edit_message_ =
+            edit_file_->warnings().empty() ? "Opened the edit " + edit_file_->path() : edit_file_->warnings().front();
         drag_marker_ = popup_marker_ = -1;
     } else {
         auto session = std::make_unique<EditSession>(l.timeline);
@@ -216,7 +216,7 @@ void EditorApp::request_open(const std::string& path) {
         pending_path_ = path;
         return;
     }
-    open_next_ = path;   // at the start of the next frame, before anything refers to the old file
+    open_next_ = path;  // at the start of the next frame, before anything refers to the old file
 }
 
 void EditorApp::request_quit() {
@@ -245,12 +245,13 @@ void EditorApp::draw_unsaved_prompt() {
                             ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowSize(ImVec2(std::min(io.DisplaySize.x * 0.6f, ImGui::GetFontSize() * 32), 0));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(20, 16));
-    if (ImGui::BeginPopupModal(kUnsavedTitle, nullptr,
-                               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize)) {
+    if (ImGui::BeginPopupModal(
+            kUnsavedTitle, nullptr,
+            ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize)) {
         const std::string name = fs::path(source_->path()).filename().string();
         ImGui::TextWrapped("The edit of %s has changes that are not saved.", name.c_str());
-        ImGui::TextDisabled("%s", pending_ == Pending::Quit ? "Save them before closing?"
-                                                            : "Save them before opening another file?");
+        ImGui::TextDisabled(
+            "%s", pending_ == Pending::Quit ? "Save them before closing?" : "Save them before opening another file?");
         ImGui::Dummy(ImVec2(0, 6));
         const float bw = ImGui::GetFontSize() * 7;
         int choice = -1;  // 0 save, 1 discard, 2 cancel
@@ -268,8 +269,10 @@ void EditorApp::draw_unsaved_prompt() {
         if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false)) choice = 2;
         if (choice >= 0) {
             ImGui::CloseCurrentPopup();
-            if (choice == 0) resolve_pending(save_edit());
-            else resolve_pending(choice == 1);
+            if (choice == 0)
+                resolve_pending(save_edit());
+            else
+                resolve_pending(choice == 1);
         }
         ImGui::EndPopup();
     }
@@ -284,10 +287,10 @@ void EditorApp::open_browser() {
     places.push_back({"This file's folder", fs::absolute(source_->path()).parent_path().string()});
     try {
         places.push_back({"Bundled recordings", fs::path(bundled_recording()).parent_path().string()});
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     places.push_back({"Working folder", fs::current_path().string()});
-    for (const std::string& p : prefs_.recent_places) places.push_back({fs::path(p).filename().string() + "  (recent)", p});
+    for (const std::string& p : prefs_.recent_places)
+        places.push_back({fs::path(p).filename().string() + "  (recent)", p});
     browser_->open(fs::absolute(source_->path()).parent_path().string(), std::move(places));
 }
 
@@ -335,11 +338,14 @@ void EditorApp::draw_save_as() {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.4f), ImGuiCond_Always,
                             ImVec2(0.5f, 0.5f));
     ImGui::SetNextWindowSize(ImVec2(std::min(io.DisplaySize.x * 0.7f, ImGui::GetFontSize() * 40), 0));
-    if (ImGui::BeginPopupModal(kSaveAsTitle, &save_as_open_, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings)) {
-        ImGui::TextDisabled("The edit file (.rmedit) keeps the cuts, in/out, markers and history; the recording is not changed.");
+    if (ImGui::BeginPopupModal(kSaveAsTitle, &save_as_open_,
+                               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings)) {
+        ImGui::TextDisabled(
+            "The edit file (.rmedit) keeps the cuts, in/out, markers and history; the recording is not changed.");
         ImGui::SetNextItemWidth(-1);
         if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-        bool go = ImGui::InputText("##save-as", save_as_buf_, sizeof save_as_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
+        bool go =
+            ImGui::InputText("##save-as", save_as_buf_, sizeof save_as_buf_, ImGuiInputTextFlags_EnterReturnsTrue);
         const float bw = ImGui::GetFontSize() * 7;
         if (ImGui::Button("Save", ImVec2(bw, 0))) go = true;
         ImGui::SameLine();

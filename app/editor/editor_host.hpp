@@ -74,10 +74,10 @@ protected:
 };
 
 struct HostOptions {
-    int width = 1280, height = 720;   ///< window size / headless buffer size, pixels
-    double time_step_s = 1.0 / 60;    ///< headless: the fixed frame time
-    bool fixed_step = false;          ///< window: use time_step_s instead of real frame times
-    bool vsync = true;                ///< window: swap interval 1
+    int width = 1280, height = 720;  ///< window size / headless buffer size, pixels
+    double time_step_s = 1.0 / 60;   ///< headless: the fixed frame time
+    bool fixed_step = false;         ///< window: use time_step_s instead of real frame times
+    bool vsync = true;               ///< window: swap interval 1
     std::string title = "rosemotion";
 };
 

@@ -39,8 +39,10 @@ std::string fmt(const char* f, double v) {
 // "12.345 s" / "1:02.345" for the transport and the status bar.
 std::string clock_text(double t) {
     char b[32];
-    if (t < 60) std::snprintf(b, sizeof b, "%.3f s", t);
-    else std::snprintf(b, sizeof b, "%d:%06.3f", static_cast<int>(t / 60), std::fmod(t, 60.0));
+    if (t < 60)
+        std::snprintf(b, sizeof b, "%.3f s", t);
+    else
+        std::snprintf(b, sizeof b, "%d:%06.3f", static_cast<int>(t / 60), std::fmod(t, 60.0));
     return b;
 }
 
@@ -87,16 +89,18 @@ bool icon_button(const char* id, Icon icon, float size, bool accent = false) {
     const ImU32 col = palette::kText;
     ImDrawList* dl = ImGui::GetWindowDrawList();
     auto tri_right = [&](float cx) {
-        dl->AddTriangleFilled(ImVec2(cx - s * 0.8f, c.y - s), ImVec2(cx - s * 0.8f, c.y + s), ImVec2(cx + s * 0.9f, c.y),
-                              col);
+        dl->AddTriangleFilled(ImVec2(cx - s * 0.8f, c.y - s), ImVec2(cx - s * 0.8f, c.y + s),
+                              ImVec2(cx + s * 0.9f, c.y), col);
     };
     auto tri_left = [&](float cx) {
-        dl->AddTriangleFilled(ImVec2(cx + s * 0.8f, c.y - s), ImVec2(cx + s * 0.8f, c.y + s), ImVec2(cx - s * 0.9f, c.y),
-                              col);
+        dl->AddTriangleFilled(ImVec2(cx + s * 0.8f, c.y - s), ImVec2(cx + s * 0.8f, c.y + s),
+                              ImVec2(cx - s * 0.9f, c.y), col);
     };
     const float bar = std::max(2.0f, s * 0.32f);
     switch (icon) {
-        case Icon::Play: tri_right(c.x + s * 0.1f); break;
+        case Icon::Play:
+            tri_right(c.x + s * 0.1f);
+            break;
         case Icon::Pause:
             dl->AddRectFilled(ImVec2(c.x - s * 0.75f, c.y - s), ImVec2(c.x - s * 0.75f + bar * 1.3f, c.y + s), col);
             dl->AddRectFilled(ImVec2(c.x + s * 0.75f - bar * 1.3f, c.y - s), ImVec2(c.x + s * 0.75f, c.y + s), col);
@@ -166,8 +170,9 @@ void EditorApp::draw_ui(double dt_s) {
     draw_status(layout_.status, dt_s);
     // The frame lists only while the window is open (a 1-hour take's are 432,000 entries).
     const bool listing = export_->open;
-    export_->draw(angles_, listing ? range_frames() : std::vector<int>{}, listing ? range_positions() : std::vector<int>{},
-                  [this](int w, int h) { return viewport_->snapshot(transport_.frame(), w, h); }, picture_fns());
+    export_->draw(
+        angles_, listing ? range_frames() : std::vector<int>{}, listing ? range_positions() : std::vector<int>{},
+        [this](int w, int h) { return viewport_->snapshot(transport_.frame(), w, h); }, picture_fns());
     if (help_open_) draw_help();
     draw_file_dialogs();
     if (!error_.empty() || ImGui::IsPopupOpen("Could not open the file")) draw_error();
@@ -309,8 +314,9 @@ void EditorApp::draw_side_panel(const LayoutRects::Rect& r) {
             std::string first = s.warnings().front();
             const std::size_t cut = first.find_first_of("(:;,");
             if (cut != std::string::npos && cut > 8) first = first.substr(0, cut);
-            ImGui::TextUnformatted((s.warnings().size() > 1 ? first + " (+" + std::to_string(s.warnings().size() - 1) + ")"
-                                                            : first).c_str());
+            ImGui::TextUnformatted(
+                (s.warnings().size() > 1 ? first + " (+" + std::to_string(s.warnings().size() - 1) + ")" : first)
+                    .c_str());
             ImGui::PopStyleColor();
             if (ImGui::IsItemHovered()) {
                 std::string all;
@@ -328,7 +334,8 @@ void EditorApp::draw_side_panel(const LayoutRects::Rect& r) {
         const int f = transport_.frame();
         info_row("Frame", std::to_string(f + 1) + " of " + std::to_string(s.frames()) + "  \xC2\xB7  at " +
                               clock_text(source_->file().time_s(source_->source_frame(f))));
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("The clip's frame and its time in the recording (before any cut)");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("The clip's frame and its time in the recording (before any cut)");
         if (s.is_hand()) {
             const std::string sides = s.hand_sides(f);
             info_row("Hands", sides.empty() ? std::string("none tracked")
@@ -398,8 +405,8 @@ void EditorApp::draw_transport(const LayoutRects::Rect& r) {
 
     // Speed and loop on the right.
     const float combo_w = ImGui::GetFontSize() * 5.5f;
-    const float right_w = combo_w + ImGui::CalcTextSize("Loop").x + ImGui::GetFrameHeight() + 40 +
-                          ImGui::CalcTextSize("Speed").x;
+    const float right_w =
+        combo_w + ImGui::CalcTextSize("Loop").x + ImGui::GetFrameHeight() + 40 + ImGui::CalcTextSize("Speed").x;
     ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 20, r.w - 12 - right_w));
     ImGui::SetCursorPosY((size - ImGui::GetFrameHeight()) * 0.5f + 8);
     ImGui::AlignTextToFramePadding();
@@ -488,7 +495,7 @@ void draw_confidence_lane(ImDrawList* dl, const TimelineLanes& l, const Timeline
             lo = std::min(lo, l.confidence[static_cast<std::size_t>(f)]);
             hi = std::max(hi, l.confidence[static_cast<std::size_t>(f)]);
         }
-        if (hi < 0) {   // no frame starts in this column: the one shown
+        if (hi < 0) {  // no frame starts in this column: the one shown
             const int shown = std::clamp(f - 1, 0, n - 1);
             lo = hi = l.confidence[static_cast<std::size_t>(shown)];
         }
@@ -560,11 +567,12 @@ void EditorApp::draw_timeline(const LayoutRects::Rect& r) {
 
     dl->AddRectFilled(ImVec2(g.x0, g.y0), ImVec2(g.x1, g.y1), palette::kTrack, 4);
     const float presence_y = g.y0 + ruler_h + gap;
-    dl->AddText(ImVec2(origin.x, presence_y + (lane_h - font) * 0.5f), palette::kTextDim, s.is_hand() ? "Hands" : "Frames");
+    dl->AddText(ImVec2(origin.x, presence_y + (lane_h - font) * 0.5f), palette::kTextDim,
+                s.is_hand() ? "Hands" : "Frames");
     dl->PushClipRect(ImVec2(g.x0, g.y0), ImVec2(g.x1, g.y1), true);
     draw_ruler(dl, g, font, ruler_h);
     draw_frame_ticks(dl, s, g, ruler_h);
-    if (!lanes_) lanes_ = build_lanes();   // once per edit
+    if (!lanes_) lanes_ = build_lanes();  // once per edit
     draw_presence_lane(dl, *lanes_, g, presence_y, lane_h);
     const float conf_y = presence_y + lane_h + gap;
     const float conf_h = std::max(4.0f, g.y1 - conf_y - 4);
@@ -627,7 +635,8 @@ void EditorApp::draw_status(const LayoutRects::Rect& r, double dt_s) {
         }
     }
     char right[128];
-    std::snprintf(right, sizeof right, "%s%s  \xC2\xB7  UI %.0f fps", session().modified() ? "unsaved changes  \xC2\xB7  " : "",
+    std::snprintf(right, sizeof right, "%s%s  \xC2\xB7  UI %.0f fps",
+                  session().modified() ? "unsaved changes  \xC2\xB7  " : "",
                   transport_.playing() ? "playing" : "paused", fps_smoothed_);
     if (!edit_message_.empty()) {
         ImGui::SameLine(0, 16);
@@ -660,20 +669,30 @@ void EditorApp::draw_help() {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 6);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 1);
     if (ImGui::Begin("Keyboard shortcuts", &help_open_,
-                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings |
-                         ImGuiWindowFlags_NoMove)) {
+                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize |
+                         ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove)) {
         static const char* rows[][2] = {
-            {"Space", "play / pause"},          {"Left / Right", "previous / next frame"},
-            {"Home / End", "go to start / end"}, {"1  2  3  4", "front, side, top, sensor view"},
-            {"F", "frame the hand"},            {"G", "grid on / off"},
-            {"C", "joint-angle curves on / off"}, {"Click a joint", "its angles, position, confidence"},
-            {"Ctrl+O", "open a file"},          {"Ctrl+E", "export"},
-            {"Left drag", "orbit"},             {"Shift+drag, middle drag", "pan"},
-            {"Wheel", "zoom"},                  {"Click / drag the timeline", "scrub"},
-            {"I / O", "set in / out at the playhead"}, {"Delete  /  T", "cut / keep the in/out range"},
-            {"S  /  M", "split / add a marker here"},   {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo"},
+            {"Space", "play / pause"},
+            {"Left / Right", "previous / next frame"},
+            {"Home / End", "go to start / end"},
+            {"1  2  3  4", "front, side, top, sensor view"},
+            {"F", "frame the hand"},
+            {"G", "grid on / off"},
+            {"C", "joint-angle curves on / off"},
+            {"Click a joint", "its angles, position, confidence"},
+            {"Ctrl+O", "open a file"},
+            {"Ctrl+E", "export"},
+            {"Left drag", "orbit"},
+            {"Shift+drag, middle drag", "pan"},
+            {"Wheel", "zoom"},
+            {"Click / drag the timeline", "scrub"},
+            {"I / O", "set in / out at the playhead"},
+            {"Delete  /  T", "cut / keep the in/out range"},
+            {"S  /  M", "split / add a marker here"},
+            {"Ctrl+Z / Ctrl+Shift+Z", "undo / redo"},
             {"Ctrl+S", "save the edit"},
-            {"F1  or  ?", "this overlay"},      {"Ctrl+Q", "quit"},
+            {"F1  or  ?", "this overlay"},
+            {"Ctrl+Q", "quit"},
         };
         if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_PadOuterX)) {
             for (auto& row : rows) {
@@ -703,8 +722,9 @@ void EditorApp::draw_error() {
     ImGui::SetNextWindowSize(ImVec2(std::min(io.DisplaySize.x * 0.6f, ImGui::GetFontSize() * 36), 0));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(20, 16));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowBorderSize, 1);
-    if (ImGui::BeginPopupModal("Could not open the file", nullptr,
-                               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize)) {
+    if (ImGui::BeginPopupModal(
+            "Could not open the file", nullptr,
+            ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize)) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(palette::kAbsent));
         ImGui::TextWrapped("%s", error_.c_str());
         ImGui::PopStyleColor();

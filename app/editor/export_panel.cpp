@@ -12,13 +12,13 @@
 
 #include <imgui.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace rosemotion::editor {
 
@@ -41,7 +41,8 @@ void write_take_range(const AngleModel& model, const ExportRequest& q, const std
     namespace fs = std::filesystem;
     const FrameStore& store = *model.store();
     const fs::path out = fs::absolute(q.out);
-    const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-take00");
+    const fs::path tmp =
+        out.parent_path() / ("." + out.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-take00");
     TakeMetadata meta;
     meta.source = "edit:" + model.path();
     meta.device = store.info().device;
@@ -105,8 +106,12 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
     progress = 0.5f;
     if (cancel) return;
     switch (q.format) {
-        case ExportFormat::Bvh: write_bvh(q.out, to_motion(r, q.channels)); break;
-        case ExportFormat::Csv: write_angles_csv(q.out, angles_of(r, q.arm)); break;
+        case ExportFormat::Bvh:
+            write_bvh(q.out, to_motion(r, q.channels));
+            break;
+        case ExportFormat::Csv:
+            write_angles_csv(q.out, angles_of(r, q.arm));
+            break;
         case ExportFormat::Gltf: {
             GltfOptions g;
             g.frame = leap_gltf_frame();
@@ -141,7 +146,8 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
         case ExportFormat::Png:
         case ExportFormat::Take:
         case ExportFormat::Series:
-        case ExportFormat::Sheet: break;   // handled above or in start()
+        case ExportFormat::Sheet:
+            break;  // handled above or in start()
     }
     progress = 1.0f;
 }
@@ -153,7 +159,7 @@ ExportPanel::~ExportPanel() {
 }
 
 void ExportPanel::wait() {
-    while (series_) step(1e9);   // a series is drawn here (the caller's thread holds the GL context)
+    while (series_) step(1e9);  // a series is drawn here (the caller's thread holds the GL context)
     if (worker_.joinable()) worker_.join();
 }
 
@@ -197,7 +203,7 @@ bool ExportPanel::start(const std::shared_ptr<const AngleModel>& model, ExportRe
             error_ = request.out + ": " + e.what();
             return false;
         }
-        request.format = ExportFormat::Png;   // the worker writes the picture
+        request.format = ExportFormat::Png;  // the worker writes the picture
     }
     running_ = true;
     cancel_ = false;
@@ -240,7 +246,8 @@ bool ExportPanel::start_series(const ExportRequest& q, const PictureFns& picture
     const fs::path out = fs::absolute(q.out);
     if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
         return fail(q.out + ": exists and is not an empty folder (the series would mix with it)");
-    if (!fs::is_directory(out.parent_path(), ec)) return fail(q.out + ": the folder " + out.parent_path().string() + " does not exist");
+    if (!fs::is_directory(out.parent_path(), ec))
+        return fail(q.out + ": the folder " + out.parent_path().string() + " does not exist");
     auto s = std::make_unique<Series>();
     for (std::size_t i = 0; i < q.positions.size(); i += static_cast<std::size_t>(std::max(1, q.series_step)))
         s->positions.push_back(q.positions[i]);
@@ -277,8 +284,10 @@ void ExportPanel::step(double budget_ms) {
             if (std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() >= budget_ms)
                 break;
         }
-        if (cancel_) finish_series(true, {});
-        else if (s.next >= s.positions.size()) finish_series(false, {});
+        if (cancel_)
+            finish_series(true, {});
+        else if (s.next >= s.positions.size())
+            finish_series(false, {});
     } catch (const std::exception& e) {
         finish_series(true, s.out + ": " + e.what());
     }
@@ -296,10 +305,12 @@ void ExportPanel::finish_series(bool cancelled, const std::string& error) {
     s.writer.reset();
     std::error_code ec;
     if (!cancelled && err.empty()) {
-        fs::remove(s.out, ec);   // an empty folder (checked at the start)
+        fs::remove(s.out, ec);  // an empty folder (checked at the start)
         fs::rename(s.tmp, s.out, ec);
-        if (ec) err = s.out + ": " + ec.message();
-        else status = "Wrote " + std::to_string(s.positions.size()) + " frames to " + s.out;
+        if (ec)
+            err = s.out + ": " + ec.message();
+        else
+            status = "Wrote " + std::to_string(s.positions.size()) + " frames to " + s.out;
     }
     if (cancelled || !err.empty()) {
         fs::remove_all(s.tmp, ec);
@@ -360,9 +371,10 @@ void ExportPanel::draw(const std::shared_ptr<const AngleModel>& model, const std
         form.format = static_cast<ExportFormat>(fmt);
         auto_path();
     }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("What to write: angles as rosemotion convert, pictures as rosemotion render");
-    const bool picture = form.format == ExportFormat::Png || form.format == ExportFormat::Series ||
-                         form.format == ExportFormat::Sheet;
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("What to write: angles as rosemotion convert, pictures as rosemotion render");
+    const bool picture =
+        form.format == ExportFormat::Png || form.format == ExportFormat::Series || form.format == ExportFormat::Sheet;
     if (!picture && (!model || !model->available())) {
         ImGui::TextWrapped("Export of angles needs a Leap recording or take.");
         ImGui::PopItemWidth();
@@ -399,17 +411,23 @@ void ExportPanel::draw(const std::shared_ptr<const AngleModel>& model, const std
         if (form.format == ExportFormat::Bvh || form.format == ExportFormat::Gltf) {
             int ch = form.channels == BvhChannels::Position ? 1 : 0;
             const char* chans[] = {"Rotation (root 6, others 3)", "Position (6 everywhere)"};
-            if (ImGui::Combo("Channels", &ch, chans, 2)) form.channels = ch ? BvhChannels::Position : BvhChannels::Rotation;
+            if (ImGui::Combo("Channels", &ch, chans, 2))
+                form.channels = ch ? BvhChannels::Position : BvhChannels::Rotation;
             if (ImGui::IsItemHovered()) ImGui::SetTooltip("BVH channel layout (docs/bvh.md)");
         }
     }
     const bool folder = form.format == ExportFormat::AnyBody || form.format == ExportFormat::Series;
     if (ImGui::InputText(folder ? "Folder" : "File", path_buf_, sizeof path_buf_)) path_auto_ = false;
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip(folder ? "Written as a whole when complete" : "Written to a temporary file, then renamed into place");
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(folder ? "Written as a whole when complete"
+                                 : "Written to a temporary file, then renamed into place");
     ImGui::PopItemWidth();
-    if (form.format == ExportFormat::Png) ImGui::TextDisabled("The frame at the playhead, as the viewport shows it");
-    else if (picture) ImGui::TextDisabled("%zu frames of the in/out range, as the viewport shows them", positions.size());
-    else ImGui::TextDisabled("%zu source frames (the in/out range)", frames.size());
+    if (form.format == ExportFormat::Png)
+        ImGui::TextDisabled("The frame at the playhead, as the viewport shows it");
+    else if (picture)
+        ImGui::TextDisabled("%zu frames of the in/out range, as the viewport shows them", positions.size());
+    else
+        ImGui::TextDisabled("%zu source frames (the in/out range)", frames.size());
     ImGui::Separator();
     if (running_) {
         ImGui::ProgressBar(progress_, ImVec2(-ImGui::GetFontSize() * 6, 0));

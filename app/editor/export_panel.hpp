@@ -11,11 +11,11 @@
 #include "editor/angle_model.hpp"
 
 #include "render/headless.hpp"
-#include "solve/angles.hpp"
 #include "render/image.hpp"
+#include "solve/angles.hpp"
 
-#include <functional>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -42,10 +42,10 @@ struct PictureFns {
 
 struct ExportRequest {
     ExportFormat format = ExportFormat::Bvh;
-    std::string out;                          ///< file (folder for AnyBody)
-    SolveOptions options;                     ///< reference and hand
+    std::string out;       ///< file (folder for AnyBody)
+    SolveOptions options;  ///< reference and hand
     BvhChannels channels = BvhChannels::Rotation;
-    std::vector<int> source_frames;           ///< 0-based, in order
+    std::vector<int> source_frames;  ///< 0-based, in order
     /// The whole clip (clip order) the in/out range lies in, and the range's
     /// positions in it (options.list_in / list_out): the angle exports solve
     /// over it as `rosemotion convert` of the edit does, so the first
@@ -53,11 +53,11 @@ struct ExportRequest {
     /// source_frames alone.
     std::vector<int> clip_frames;
     ArmEstimate arm = ArmEstimate::NotMeasured;  ///< as the CLI's --arm-estimate (default: not measured)
-    int png_width = 1920, png_height = 1080;  ///< PNG snapshot, series frame or sheet cell size, pixels
-    render::Image image;                      ///< PNG, Sheet: the picture (taken on the main thread by start)
-    std::vector<int> positions;               ///< Series, Sheet: the clip positions of the in/out range
-    int series_step = 1;                      ///< Series: every Nth frame
-    int sheet_columns = 4, sheet_rows = 3;    ///< Sheet: cells (spread evenly over the range)
+    int png_width = 1920, png_height = 1080;     ///< PNG snapshot, series frame or sheet cell size, pixels
+    render::Image image;                         ///< PNG, Sheet: the picture (taken on the main thread by start)
+    std::vector<int> positions;                  ///< Series, Sheet: the clip positions of the in/out range
+    int series_step = 1;                         ///< Series: every Nth frame
+    int sheet_columns = 4, sheet_rows = 3;       ///< Sheet: cells (spread evenly over the range)
 };
 
 /// Runs one request synchronously (the worker calls it). `cancel` is looked
@@ -98,7 +98,7 @@ public:
     std::string status() const;
     std::string error() const;
 
-    ExportRequest form;   ///< what the window edits
+    ExportRequest form;  ///< what the window edits
     /// Sets the path field of the window (no longer chosen automatically).
     void set_path(const std::string& path);
     /// Where outputs go by default: `base` is the source's folder and stem
@@ -129,7 +129,6 @@ private:
     char path_buf_[1024] = "";
     std::string base_;
     bool path_auto_ = true;
-
 };
 
 }  // namespace rosemotion::editor

@@ -83,10 +83,12 @@ bool FileBrowser::navigate(const std::string& where) {
     for (; it != fs::directory_iterator(); it.increment(ec)) {
         if (ec) break;
         const std::string name = it->path().filename().string();
-        if (name.empty() || name[0] == '.') continue;   // hidden entries
+        if (name.empty() || name[0] == '.') continue;  // hidden entries
         std::error_code e2;
-        if (it->is_directory(e2)) folders.push_back({name, true});
-        else if (filter_accepts(f, name)) files.push_back({name, false});
+        if (it->is_directory(e2))
+            folders.push_back({name, true});
+        else if (filter_accepts(f, name))
+            files.push_back({name, false});
     }
     auto by_name = [](const Entry& a, const Entry& b) { return lower(a.name) < lower(b.name); };
     std::sort(folders.begin(), folders.end(), by_name);
@@ -108,7 +110,7 @@ std::string FileBrowser::accept_typed() {
     if (p.is_relative()) p = fs::path(dir_) / p;
     if (fs::is_directory(p, ec)) {
         navigate(p.string());
-        refocus_ = true;   // Enter left the field: back into it for the next path
+        refocus_ = true;  // Enter left the field: back into it for the next path
         return {};
     }
     if (fs::is_regular_file(p, ec)) return p.lexically_normal().string();
@@ -135,7 +137,7 @@ std::string FileBrowser::draw_list() {
         if (!up.empty()) navigate(up.string());
         return {};
     }
-    const std::vector<Entry> list = entries_;   // a click may navigate (and replace entries_)
+    const std::vector<Entry> list = entries_;  // a click may navigate (and replace entries_)
     ImGuiListClipper clip;
     clip.Begin(static_cast<int>(list.size()));
     while (clip.Step())
@@ -148,11 +150,12 @@ std::string FileBrowser::draw_list() {
                 ImGui::Selectable(label.c_str(), i == selected_, ImGuiSelectableFlags_AllowDoubleClick);
             if (e.folder) ImGui::PopStyleColor();
             const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-            if (static_cast<std::size_t>(i) < rects_.size()) rects_[static_cast<std::size_t>(i)] = {a.x, a.y, b.x - a.x, b.y - a.y};
+            if (static_cast<std::size_t>(i) < rects_.size())
+                rects_[static_cast<std::size_t>(i)] = {a.x, a.y, b.x - a.x, b.y - a.y};
             ImGui::PopID();
             if (!clicked) continue;
             const std::string path = (fs::path(dir_) / e.name).string();
-            if (e.folder) {   // one click enters a folder
+            if (e.folder) {  // one click enters a folder
                 navigate(path);
                 return {};
             }
@@ -174,11 +177,12 @@ std::string FileBrowser::draw() {
     const float font = ImGui::GetFontSize();
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f), ImGuiCond_Always,
                             ImVec2(0.5f, 0.5f));
-    ImGui::SetNextWindowSize(ImVec2(std::min(io.DisplaySize.x * 0.8f, font * 56), std::min(io.DisplaySize.y * 0.8f, font * 34)));
+    ImGui::SetNextWindowSize(
+        ImVec2(std::min(io.DisplaySize.x * 0.8f, font * 56), std::min(io.DisplaySize.y * 0.8f, font * 34)));
     std::string chosen;
     bool keep = true;
-    if (!ImGui::BeginPopupModal(kTitle, &keep, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize |
-                                                   ImGuiWindowFlags_NoMove)) {
+    if (!ImGui::BeginPopupModal(
+            kTitle, &keep, ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove)) {
         open_ = false;
         return {};
     }
@@ -202,7 +206,8 @@ std::string FileBrowser::draw() {
     ImGui::SetNextItemWidth(-font * 13);
     if (ImGui::IsWindowAppearing() || refocus_) ImGui::SetKeyboardFocusHere();
     refocus_ = false;
-    if (ImGui::InputText("##path", typed_, sizeof typed_, ImGuiInputTextFlags_EnterReturnsTrue)) chosen = accept_typed();
+    if (ImGui::InputText("##path", typed_, sizeof typed_, ImGuiInputTextFlags_EnterReturnsTrue))
+        chosen = accept_typed();
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Type a file or folder and press Enter");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(-1);
@@ -221,7 +226,8 @@ std::string FileBrowser::draw() {
         ImGui::EndCombo();
     }
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Which files the list shows: %s", endings(filters[static_cast<std::size_t>(filter_)]).c_str());
+        ImGui::SetTooltip("Which files the list shows: %s",
+                          endings(filters[static_cast<std::size_t>(filter_)]).c_str());
     const float bw = font * 7;
     ImGui::SetCursorPosX(ImGui::GetWindowWidth() - 2 * bw - ImGui::GetStyle().ItemSpacing.x -
                          ImGui::GetStyle().WindowPadding.x);

@@ -28,7 +28,7 @@ bool filter_accepts(const FileFilter& filter, const std::string& name);
 class FileBrowser {
 public:
     struct Entry {
-        std::string name;   ///< file or folder name (no path)
+        std::string name;  ///< file or folder name (no path)
         bool folder = false;
     };
     struct Place {

@@ -100,7 +100,7 @@ public:
 
     bool begin_frame() override {
         glfwPollEvents();
-        if (glfwWindowShouldClose(window_)) {   // the editor decides (unsaved changes)
+        if (glfwWindowShouldClose(window_)) {  // the editor decides (unsaved changes)
             glfwSetWindowShouldClose(window_, GLFW_FALSE);
             close_requested_ = true;
         }

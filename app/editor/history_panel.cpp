@@ -46,9 +46,11 @@ void EditorApp::draw_history_panel() {
         for (int i = 0; i <= total; ++i) {
             // Entry i: the state after the first i steps (0 = as opened).
             std::string label;
-            if (i == 0) label = h.dropped() ? "(older steps dropped)" : "Opened " +
-                                std::filesystem::path(source_->path()).filename().string();
-            else label = i <= done ? h.done(i - 1).label() : h.undone(i - done - 1).label();
+            if (i == 0)
+                label = h.dropped() ? "(older steps dropped)"
+                                    : "Opened " + std::filesystem::path(source_->path()).filename().string();
+            else
+                label = i <= done ? h.done(i - 1).label() : h.undone(i - done - 1).label();
             const bool current = i == done, undone = i > done;
             ImGui::PushID(i);
             if (undone) ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
@@ -62,7 +64,9 @@ void EditorApp::draw_history_panel() {
             history_rows_.push_back({a.x, top, b.x - a.x, std::max(0.0f, bottom - top)});
             if (ImGui::IsItemHovered())
                 ImGui::SetTooltip("%s\n%s", label.c_str(),
-                                  undone ? "Click: redo up to here" : current ? "The current state" : "Click: go back to here");
+                                  undone    ? "Click: redo up to here"
+                                  : current ? "The current state"
+                                            : "Click: go back to here");
             if (undone) ImGui::PopStyleColor();
             // When the current step changes (a command, undo, redo) and is not
             // in view, it is scrolled to the middle: the steps to go back to

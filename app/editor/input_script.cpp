@@ -36,10 +36,14 @@ bool parse_chord(const std::string& s, ScriptEvent& ev) {
         auto plus = rest.find('+');
         if (plus == std::string::npos || plus == 0 || plus + 1 == rest.size()) break;
         std::string mod = upper(rest.substr(0, plus));
-        if (mod == "CTRL") ev.ctrl = true;
-        else if (mod == "SHIFT") ev.shift = true;
-        else if (mod == "ALT") ev.alt = true;
-        else return false;
+        if (mod == "CTRL")
+            ev.ctrl = true;
+        else if (mod == "SHIFT")
+            ev.shift = true;
+        else if (mod == "ALT")
+            ev.alt = true;
+        else
+            return false;
         rest = rest.substr(plus + 1);
     }
     ev.code = key_code(rest);
@@ -58,28 +62,40 @@ int key_code(const std::string& name) {
         char c = n[0];
         if ((c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9')) return c;  // GLFW uses ASCII for these
         switch (c) {
-            case '-': return GLFW_KEY_MINUS;
-            case '=': return GLFW_KEY_EQUAL;
-            case '[': return GLFW_KEY_LEFT_BRACKET;
-            case ']': return GLFW_KEY_RIGHT_BRACKET;
-            case ';': return GLFW_KEY_SEMICOLON;
-            case '\'': return GLFW_KEY_APOSTROPHE;
-            case ',': return GLFW_KEY_COMMA;
-            case '.': return GLFW_KEY_PERIOD;
-            case '/': return GLFW_KEY_SLASH;
-            case '\\': return GLFW_KEY_BACKSLASH;
-            case '`': return GLFW_KEY_GRAVE_ACCENT;
-            default: return -1;
+            case '-':
+                return GLFW_KEY_MINUS;
+            case '=':
+                return GLFW_KEY_EQUAL;
+            case '[':
+                return GLFW_KEY_LEFT_BRACKET;
+            case ']':
+                return GLFW_KEY_RIGHT_BRACKET;
+            case ';':
+                return GLFW_KEY_SEMICOLON;
+            case '\'':
+                return GLFW_KEY_APOSTROPHE;
+            case ',':
+                return GLFW_KEY_COMMA;
+            case '.':
+                return GLFW_KEY_PERIOD;
+            case '/':
+                return GLFW_KEY_SLASH;
+            case '\\':
+                return GLFW_KEY_BACKSLASH;
+            case '`':
+                return GLFW_KEY_GRAVE_ACCENT;
+            default:
+                return -1;
         }
     }
     static const std::pair<const char*, int> named[] = {
-        {"SPACE", GLFW_KEY_SPACE},     {"ENTER", GLFW_KEY_ENTER},         {"RETURN", GLFW_KEY_ENTER},
-        {"ESCAPE", GLFW_KEY_ESCAPE},   {"ESC", GLFW_KEY_ESCAPE},          {"TAB", GLFW_KEY_TAB},
-        {"BACKSPACE", GLFW_KEY_BACKSPACE}, {"DELETE", GLFW_KEY_DELETE},   {"INSERT", GLFW_KEY_INSERT},
-        {"LEFT", GLFW_KEY_LEFT},       {"RIGHT", GLFW_KEY_RIGHT},         {"UP", GLFW_KEY_UP},
-        {"DOWN", GLFW_KEY_DOWN},       {"HOME", GLFW_KEY_HOME},           {"END", GLFW_KEY_END},
-        {"PAGEUP", GLFW_KEY_PAGE_UP},  {"PAGEDOWN", GLFW_KEY_PAGE_DOWN},
-        {"SHIFT", GLFW_KEY_LEFT_SHIFT}, {"CTRL", GLFW_KEY_LEFT_CONTROL},  {"ALT", GLFW_KEY_LEFT_ALT},
+        {"SPACE", GLFW_KEY_SPACE},         {"ENTER", GLFW_KEY_ENTER},        {"RETURN", GLFW_KEY_ENTER},
+        {"ESCAPE", GLFW_KEY_ESCAPE},       {"ESC", GLFW_KEY_ESCAPE},         {"TAB", GLFW_KEY_TAB},
+        {"BACKSPACE", GLFW_KEY_BACKSPACE}, {"DELETE", GLFW_KEY_DELETE},      {"INSERT", GLFW_KEY_INSERT},
+        {"LEFT", GLFW_KEY_LEFT},           {"RIGHT", GLFW_KEY_RIGHT},        {"UP", GLFW_KEY_UP},
+        {"DOWN", GLFW_KEY_DOWN},           {"HOME", GLFW_KEY_HOME},          {"END", GLFW_KEY_END},
+        {"PAGEUP", GLFW_KEY_PAGE_UP},      {"PAGEDOWN", GLFW_KEY_PAGE_DOWN}, {"SHIFT", GLFW_KEY_LEFT_SHIFT},
+        {"CTRL", GLFW_KEY_LEFT_CONTROL},   {"ALT", GLFW_KEY_LEFT_ALT},
     };
     for (auto& [k, v] : named)
         if (n == k) return v;
@@ -213,7 +229,8 @@ void ScriptParser::command(const std::string& cmd, std::istringstream& ls) {
         ev.kind = K::Quit;
         push_checked(ev, ls, cmd);
     } else {
-        fail("unknown command '" + cmd + "' (expected frame, wait, mouse, down, up, click, wheel, key, keydown, "
+        fail("unknown command '" + cmd +
+             "' (expected frame, wait, mouse, down, up, click, wheel, key, keydown, "
              "keyup, text, drop, screenshot or quit)");
     }
 }
@@ -255,7 +272,9 @@ void ScriptPlayer::apply(int frame, ImGuiIO& io) {
                 owns_mouse_ = true;
                 buttons_[ev.code] = ev.kind == ScriptEvent::Kind::Down;
                 break;
-            case ScriptEvent::Kind::Wheel: io.MouseWheel += static_cast<float>(ev.x); break;
+            case ScriptEvent::Kind::Wheel:
+                io.MouseWheel += static_cast<float>(ev.x);
+                break;
             case ScriptEvent::Kind::KeyDown:
             case ScriptEvent::Kind::KeyUp: {
                 bool down = ev.kind == ScriptEvent::Kind::KeyDown;
@@ -265,10 +284,18 @@ void ScriptPlayer::apply(int frame, ImGuiIO& io) {
                 if (ev.alt) alt_ = down;
                 break;
             }
-            case ScriptEvent::Kind::Text: io.AddInputCharactersUTF8(ev.text.c_str()); break;
-            case ScriptEvent::Kind::Screenshot: screenshots_.push_back(ev.text); break;
-            case ScriptEvent::Kind::Drop: dropped_.push_back(ev.text); break;
-            case ScriptEvent::Kind::Quit: quit_ = true; break;
+            case ScriptEvent::Kind::Text:
+                io.AddInputCharactersUTF8(ev.text.c_str());
+                break;
+            case ScriptEvent::Kind::Screenshot:
+                screenshots_.push_back(ev.text);
+                break;
+            case ScriptEvent::Kind::Drop:
+                dropped_.push_back(ev.text);
+                break;
+            case ScriptEvent::Kind::Quit:
+                quit_ = true;
+                break;
         }
     }
     if (owns_mouse_) {

@@ -41,11 +41,11 @@ int key_code(const std::string& name);  ///< -1 when unknown
 struct ScriptEvent {
     enum class Kind { Mouse, Down, Up, Wheel, KeyDown, KeyUp, Text, Screenshot, Drop, Quit } kind;
     int frame = 0;
-    int line = 0;          ///< line in the script file (messages)
-    double x = 0, y = 0;   ///< Mouse: position; Wheel: x = notches
-    int code = 0;          ///< button (0 left, 1 right, 2 middle) or key code
+    int line = 0;                                   ///< line in the script file (messages)
+    double x = 0, y = 0;                            ///< Mouse: position; Wheel: x = notches
+    int code = 0;                                   ///< button (0 left, 1 right, 2 middle) or key code
     bool ctrl = false, shift = false, alt = false;  ///< KeyDown/KeyUp modifiers
-    std::string text;      ///< Text: UTF-8; Screenshot, Drop: path
+    std::string text;                               ///< Text: UTF-8; Screenshot, Drop: path
 };
 
 class InputScript {

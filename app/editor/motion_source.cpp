@@ -1,10 +1,10 @@
 #include "editor/motion_source.hpp"
 
-#include "util/error.hpp"
 #include "formats/input.hpp"
 #include "formats/take/take_file.hpp"
-#include "util/io_util.hpp"
 #include "render/animation.hpp"
+#include "util/error.hpp"
+#include "util/io_util.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -17,8 +17,10 @@ int MotionSource::frame_at(double t) const {
     if (t <= time_s(0)) return 0;
     while (lo < hi) {  // the last frame with time <= t
         int mid = lo + (hi - lo + 1) / 2;
-        if (time_s(mid) <= t) lo = mid;
-        else hi = mid - 1;
+        if (time_s(mid) <= t)
+            lo = mid;
+        else
+            hi = mid - 1;
     }
     return lo;
 }
@@ -62,8 +64,11 @@ private:
 class StoreSource final : public MotionSource {
 public:
     StoreSource(std::string path, std::string kind, std::shared_ptr<const FrameStore> store)
-        : path_(std::move(path)), kind_(std::move(kind)), store_(store),
-          anim_(render::Animation::from_store(std::move(store))), warnings_(store_->info().warnings) {}
+        : path_(std::move(path)),
+          kind_(std::move(kind)),
+          store_(store),
+          anim_(render::Animation::from_store(std::move(store))),
+          warnings_(store_->info().warnings) {}
     const std::string& path() const override { return path_; }
     std::string kind() const override { return kind_; }
     int frames() const override { return anim_.frames(); }
@@ -75,7 +80,7 @@ public:
     double confidence(int frame) const override {
         check(frame);
         double c = 0;
-        for (int h = 0; h < store_->hand_count(frame); ++h)   // float, as a take holds it
+        for (int h = 0; h < store_->hand_count(frame); ++h)  // float, as a take holds it
             c = std::max(c, static_cast<double>(static_cast<float>(store_->confidence(frame, h))));
         return c;
     }
@@ -118,8 +123,8 @@ std::unique_ptr<MotionSource> open_motion_source(const std::string& path) {
     } else {
         LoadedInput in = load_input(path);
         if (in.is_bvh()) {
-            src = std::make_unique<AnimationSource>(path, "BVH", render::Animation::from_motion(std::move(in.bvh->motion)),
-                                                    in.notes());
+            src = std::make_unique<AnimationSource>(
+                path, "BVH", render::Animation::from_motion(std::move(in.bvh->motion)), in.notes());
         } else {
             src = std::make_unique<StoreSource>(
                 path, to_string(in.kind), FrameStore::from_take(std::move(*in.take), FrameStore::Precision::Double));

@@ -93,8 +93,8 @@ ImFont* load_ui_font(ImGuiIO& io, float size_px) {
     cfg.OversampleV = 1;
     cfg.PixelSnapH = true;
     static const ImWchar ranges[] = {0x0020, 0x00FF, 0x2013, 0x2026, 0x2190, 0x2193, 0x25B6, 0x25C0, 0x25CF, 0x25CF, 0};
-    ImFont* font = io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(data), static_cast<int>(size), size_px,
-                                                  &cfg, ranges);
+    ImFont* font =
+        io.Fonts->AddFontFromMemoryTTF(const_cast<unsigned char*>(data), static_cast<int>(size), size_px, &cfg, ranges);
     return font ? font : io.Fonts->AddFontDefault();
 }
 

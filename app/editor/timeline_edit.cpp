@@ -19,9 +19,9 @@ namespace rosemotion::editor {
 
 namespace {
 
-constexpr ImU32 kInOut = palette::rgba(92, 200, 190);        // in/out brackets and range
+constexpr ImU32 kInOut = palette::rgba(92, 200, 190);  // in/out brackets and range
 constexpr ImU32 kInOutBand = palette::rgba(92, 200, 190, 46);
-constexpr ImU32 kOutside = palette::rgba(10, 11, 13, 130);    // dims what lies outside in/out
+constexpr ImU32 kOutside = palette::rgba(10, 11, 13, 130);  // dims what lies outside in/out
 constexpr ImU32 kCut = palette::rgba(235, 110, 90);
 constexpr ImU32 kMarker = palette::rgba(245, 200, 90);
 
@@ -59,7 +59,8 @@ void EditorApp::draw_edit_overlay(ImDrawList* dl, float ruler_h) {
     for (int i = 1; i < static_cast<int>(c.segments().size()); ++i) {
         const int p = c.segment_start(i);
         const float x = std::round(0.5f * (g.x_of(s.time_s(p - 1)) + g.x_of(s.time_s(p)))) + 0.5f;
-        for (float y = g.y0 + ruler_h; y < g.y1; y += 6) dl->AddLine(ImVec2(x, y), ImVec2(x, std::min(y + 3, g.y1)), kCut, 1.5f);
+        for (float y = g.y0 + ruler_h; y < g.y1; y += 6)
+            dl->AddLine(ImVec2(x, y), ImVec2(x, std::min(y + 3, g.y1)), kCut, 1.5f);
         const float r = std::round(font * 0.3f);
         const float yc = g.y0 + ruler_h;
         dl->AddQuadFilled(ImVec2(x, yc - r), ImVec2(x + r, yc), ImVec2(x, yc + r), ImVec2(x - r, yc), kCut);
@@ -119,8 +120,10 @@ void EditorApp::edit_handles(float ruler_h) {
                 const int p = mouse_position();
                 const Clip& now = source_->clip();
                 edit([&](EditSession& e) {
-                    if (side == 0) e.set_in_out(std::min(p, now.out()), now.out());
-                    else e.set_in_out(now.in(), std::max(p, now.in()));
+                    if (side == 0)
+                        e.set_in_out(std::min(p, now.out()), now.out());
+                    else
+                        e.set_in_out(now.in(), std::max(p, now.in()));
                 });
             }
         }
@@ -204,7 +207,8 @@ void EditorApp::edit_shortcuts() {
     if (pressed(GLFW_KEY_M))
         edit([&](EditSession& e) { e.add_marker(p, "Marker " + std::to_string(e.state().next_marker_id)); });
     if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_X)) {
-        if (!c.has_in_out()) edit_message_ = "Set in and out first (I, O): Delete cuts that range";
+        if (!c.has_in_out())
+            edit_message_ = "Set in and out first (I, O): Delete cuts that range";
         else {
             const int in = c.in(), out = c.out();
             if (edit([&](EditSession& e) { e.cut(in, out); }))
@@ -212,7 +216,8 @@ void EditorApp::edit_shortcuts() {
         }
     }
     if (pressed(GLFW_KEY_T)) {
-        if (!c.has_in_out()) edit_message_ = "Set in and out first (I, O): T keeps only that range";
+        if (!c.has_in_out())
+            edit_message_ = "Set in and out first (I, O): T keeps only that range";
         else {
             const int in = c.in(), out = c.out();
             if (edit([&](EditSession& e) { e.trim(in, out); })) transport_.seek_frame(0, *source_);
@@ -234,8 +239,10 @@ void EditorApp::draw_edit_menu() {
     if (ImGui::MenuItem(undo.c_str(), "Ctrl+Z", false, h.can_undo())) edit([](EditSession& s) { s.undo(); });
     if (ImGui::MenuItem(redo.c_str(), "Ctrl+Shift+Z", false, h.can_redo())) edit([](EditSession& s) { s.redo(); });
     ImGui::Separator();
-    if (ImGui::MenuItem("Set in at playhead", "I")) edit([&](EditSession& s) { s.set_in_out(p, std::max(p, c.out())); });
-    if (ImGui::MenuItem("Set out at playhead", "O")) edit([&](EditSession& s) { s.set_in_out(std::min(p, c.in()), p); });
+    if (ImGui::MenuItem("Set in at playhead", "I"))
+        edit([&](EditSession& s) { s.set_in_out(p, std::max(p, c.out())); });
+    if (ImGui::MenuItem("Set out at playhead", "O"))
+        edit([&](EditSession& s) { s.set_in_out(std::min(p, c.in()), p); });
     if (ImGui::MenuItem("Clear in/out", nullptr, false, c.has_in_out()))
         edit([&](EditSession& s) { s.set_in_out(0, c.frames() - 1); });
     ImGui::Separator();

@@ -53,8 +53,8 @@ void TextureTarget::resize(int width, int height) {
     gl_.BindRenderbuffer(GL_RENDERBUFFER, static_cast<GLuint>(prev_rb));
     if (status != GL_FRAMEBUFFER_COMPLETE) {
         release();
-        throw std::runtime_error("the viewport framebuffer of " + std::to_string(width) + "x" +
-                                 std::to_string(height) + " is incomplete (status " + std::to_string(status) + ")");
+        throw std::runtime_error("the viewport framebuffer of " + std::to_string(width) + "x" + std::to_string(height) +
+                                 " is incomplete (status " + std::to_string(status) + ")");
     }
     width_ = width;
     height_ = height;
@@ -182,8 +182,10 @@ void Viewport3D::frame_take() {
 
 void Viewport3D::frame_figures(int frame) {
     auto pts = scene_of(frame).framing_points();
-    if (pts.empty()) frame_take();  // nothing tracked in this frame
-    else frame_on(pts);
+    if (pts.empty())
+        frame_take();  // nothing tracked in this frame
+    else
+        frame_on(pts);
 }
 
 void Viewport3D::frame_on(const std::vector<Vec3>& pts) {
@@ -221,8 +223,10 @@ void Viewport3D::handle_mouse(int frame) {
         const ImVec2 d = io.MouseDelta;
         const bool middle = ImGui::IsMouseDown(ImGuiMouseButton_Middle);
         const bool left = ImGui::IsMouseDown(ImGuiMouseButton_Left);
-        if (middle || (left && io.KeyShift)) camera_.pan(d.x, d.y, vp);
-        else if (left) camera_.orbit(-0.4 * d.x, 0.4 * d.y);
+        if (middle || (left && io.KeyShift))
+            camera_.pan(d.x, d.y, vp);
+        else if (left)
+            camera_.orbit(-0.4 * d.x, 0.4 * d.y);
     }
     if (ImGui::IsItemHovered() && io.MouseWheel != 0) camera_.zoom(std::pow(0.88, static_cast<double>(io.MouseWheel)));
 }
@@ -239,10 +243,10 @@ void Viewport3D::draw(int frame, float width, float height) {
     const Camera& d = drawn_.camera;
     const bool same = drawn_.frame == frame && drawn_.width == target_.width() && drawn_.height == target_.height() &&
                       drawn_.grid_spacing == grid_spacing_ && drawn_.options == options_ &&
-                      drawn_.ghost_path == ghost_path_ && drawn_.picked == picked_.name &&
-                      c.target.x == d.target.x && c.target.y == d.target.y && c.target.z == d.target.z &&
-                      c.azimuth_deg == d.azimuth_deg && c.elevation_deg == d.elevation_deg &&
-                      c.distance == d.distance && c.fov_y_deg == d.fov_y_deg && c.orthographic == d.orthographic;
+                      drawn_.ghost_path == ghost_path_ && drawn_.picked == picked_.name && c.target.x == d.target.x &&
+                      c.target.y == d.target.y && c.target.z == d.target.z && c.azimuth_deg == d.azimuth_deg &&
+                      c.elevation_deg == d.elevation_deg && c.distance == d.distance && c.fov_y_deg == d.fov_y_deg &&
+                      c.orthographic == d.orthographic;
     if (!same) {
         const GlApi& gl = renderer_.gl();
         GLint prev_fbo = 0;
@@ -250,7 +254,8 @@ void Viewport3D::draw(int frame, float width, float height) {
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target_.framebuffer());
         renderer_.draw(scene_of(frame), camera_, Viewport{0, 0, target_.width(), target_.height()}, dark_style());
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(prev_fbo));
-        drawn_ = {frame, target_.width(), target_.height(), camera_, options_, grid_spacing_, ghost_path_, picked_.name};
+        drawn_ = {frame,    target_.width(), target_.height(), camera_,
+                  options_, grid_spacing_,   ghost_path_,      picked_.name};
         ++draws_;
     }
 

@@ -10,8 +10,8 @@
 #include "editor/motion_source.hpp"
 
 #include "render/camera.hpp"
-#include "render/image.hpp"
 #include "render/gl_api.hpp"
+#include "render/image.hpp"
 #include "render/renderer.hpp"
 #include "render/scene_builder.hpp"
 
@@ -55,8 +55,8 @@ struct ViewOptions {
     /// The reference of the Reference ghost (the curves' reference).
     ReferenceMode reference = ReferenceMode::FirstFrame;
     bool trail = false;
-    std::string trail_joint;       ///< full joint name; empty: the index fingertip (hands) or the root
-    double trail_window_s = 1.0;   ///< seconds of path before the frame
+    std::string trail_joint;      ///< full joint name; empty: the index fingertip (hands) or the root
+    double trail_window_s = 1.0;  ///< seconds of path before the frame
     bool operator==(const ViewOptions&) const = default;
 };
 

@@ -75,11 +75,13 @@ void EditorApp::draw_joint_readout(const LayoutRects::Rect& v) {
         std::snprintf(lines[1], sizeof lines[1], "X %7.2f\xC2\xB0   Y %7.2f\xC2\xB0   Z %7.2f\xC2\xB0   (%s%s)",
                       r.angles_deg[0], r.angles_deg[1], r.angles_deg[2], to_string(angles_->options().reference),
                       angles_->anybody_values() ? ", AnyBody values" : "");
-    else std::snprintf(lines[1], sizeof lines[1], "%s", r.why_no_angles.c_str());
+    else
+        std::snprintf(lines[1], sizeof lines[1], "%s", r.why_no_angles.c_str());
     if (r.present)
         std::snprintf(lines[2], sizeof lines[2], "at %.1f, %.1f, %.1f %s", r.position.x, r.position.y, r.position.z,
                       source_->unit().empty() ? "units" : source_->unit().c_str());
-    else std::snprintf(lines[2], sizeof lines[2], "not in this frame");
+    else
+        std::snprintf(lines[2], sizeof lines[2], "not in this frame");
     std::snprintf(lines[3], sizeof lines[3], "tracking confidence %.2f", r.confidence);
     const int n = source_->is_hand() ? 4 : 3;
     float w = 0;
@@ -120,9 +122,11 @@ void EditorApp::draw_view_section() {
         }
     }
     if (o.ghost == GhostMode::File)
-        tip(("A translucent pose of " + vp.ghost_file() + " at the same time (choose again to change the file)").c_str());
+        tip(("A translucent pose of " + vp.ghost_file() + " at the same time (choose again to change the file)")
+                .c_str());
     else
-        tip("A translucent second pose: the reference pose the angles are measured from, or another file at the same time");
+        tip("A translucent second pose: the reference pose the angles are measured from, or another file at the same "
+            "time");
     if (ImGui::IsItemClicked(ImGuiMouseButton_Right) && o.ghost == GhostMode::File) {
         browse_for_ghost_ = true;
         open_browser();
@@ -185,7 +189,8 @@ PictureFns EditorApp::picture_fns() {
         o.orthographic = cam.orthographic;
         std::vector<int> frames;
         for (int p : positions) frames.push_back(source_->animation_frame(p));
-        const render::SheetLayout layout = render::contact_sheet_layout(static_cast<int>(frames.size()), columns, cw, ch);
+        const render::SheetLayout layout =
+            render::contact_sheet_layout(static_cast<int>(frames.size()), columns, cw, ch);
         if (layout.width > 16384 || layout.height > 16384)
             throw std::runtime_error("the contact sheet would be " + std::to_string(layout.width) + "x" +
                                      std::to_string(layout.height) + " pixels; use smaller cells or fewer of them");
@@ -193,7 +198,8 @@ PictureFns EditorApp::picture_fns() {
             render::frame_view(in, o, render::view_camera(o), frames, static_cast<double>(cw) / ch);
         const Clip& c = source_->clip();
         char head[512];
-        std::snprintf(head, sizeof head, "%s  \xC2\xB7  frames %d\xE2\x80\x93%d of the clip  \xC2\xB7  %zu cells  \xC2\xB7  grid %g%s%s",
+        std::snprintf(head, sizeof head,
+                      "%s  \xC2\xB7  frames %d\xE2\x80\x93%d of the clip  \xC2\xB7  %zu cells  \xC2\xB7  grid %g%s%s",
                       std::filesystem::path(source_->path()).filename().string().c_str(), c.in() + 1, c.out() + 1,
                       frames.size(), framing.grid_spacing, source_->unit().empty() ? "" : " ", source_->unit().c_str());
         const render::GlApi& gl = renderer_->gl();

@@ -181,15 +181,15 @@ Series read_anydata_h5_series(const H5Results& index, const std::string& want) {
         hit = by_h5(want);
     } else {
         candidates.push_back(want);
-        const std::string& so = index.study_output;   // e.g. Main.MyStudy.Output
+        const std::string& so = index.study_output;  // e.g. Main.MyStudy.Output
         if (!so.empty()) {
             candidates.push_back(so + "." + want);
             auto dot = so.rfind('.');
-            if (dot != std::string::npos) candidates.push_back(so.substr(0, dot) + "." + want);   // Output.X
+            if (dot != std::string::npos) candidates.push_back(so.substr(0, dot) + "." + want);  // Output.X
         }
     }
     std::string resolved;
-    const H5Entry* folder = nullptr;   // the path names a group
+    const H5Entry* folder = nullptr;  // the path names a group
     for (const auto& c : candidates) {
         if (hit) break;
         // Follow AnyRefObject references: replace the longest prefix that is a reference by its target.
@@ -238,8 +238,9 @@ Series read_anydata_h5_series(const H5Results& index, const std::string& want) {
                 hint += std::string(n++ ? ", " : " (did you mean ") + nm;
         hint = n ? hint + "?)" : " (`anybody results FILE --list` lists what it holds)";
         if (folder)
-            throw InputError(index.file, "\"" + want + "\" is a folder (" + folder->class_name + "), not a series; the "
-                                         "series in it are listed by `anybody results FILE --list`");
+            throw InputError(index.file, "\"" + want + "\" is a folder (" + folder->class_name +
+                                             "), not a series; the "
+                                             "series in it are listed by `anybody results FILE --list`");
         throw InputError(index.file, "no series \"" + want + "\"" + hint);
     }
     quiet_hdf5();

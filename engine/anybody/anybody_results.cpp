@@ -24,7 +24,8 @@ bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.
 bool starts_with_nocase(std::string_view s, std::string_view p) {
     if (s.size() < p.size()) return false;
     for (std::size_t i = 0; i < p.size(); ++i)
-        if (std::tolower(static_cast<unsigned char>(s[i])) != std::tolower(static_cast<unsigned char>(p[i]))) return false;
+        if (std::tolower(static_cast<unsigned char>(s[i])) != std::tolower(static_cast<unsigned char>(p[i])))
+            return false;
     return true;
 }
 
@@ -81,10 +82,10 @@ bool split_assignment(std::string_view line, std::string_view& name, std::string
 // text appended piece by piece: each byte is looked at once, so a value that
 // goes on over many lines costs its length, not its length squared.
 struct ValueScan {
-    std::size_t depth = 0;   // braces open (a '}' at depth 0 is kept as text)
-    char quote = 0;          // the quote character while inside a string
-    std::size_t scanned = 0; // bytes of the value looked at so far
-    std::size_t end = std::string_view::npos;   // offset of the closing ';'
+    std::size_t depth = 0;                     // braces open (a '}' at depth 0 is kept as text)
+    char quote = 0;                            // the quote character while inside a string
+    std::size_t scanned = 0;                   // bytes of the value looked at so far
+    std::size_t end = std::string_view::npos;  // offset of the closing ';'
 
     /// Looks at the bytes of `v` not yet scanned; true once the value closes.
     bool feed(std::string_view v) {
@@ -94,10 +95,14 @@ struct ValueScan {
                 if (c == quote) quote = 0;
                 continue;
             }
-            if (c == '"' || c == '\'') quote = c;
-            else if (c == '{') ++depth;
-            else if (c == '}') depth -= depth > 0 ? 1 : 0;
-            else if (c == ';' && depth == 0) end = scanned;
+            if (c == '"' || c == '\'')
+                quote = c;
+            else if (c == '{')
+                ++depth;
+            else if (c == '}')
+                depth -= depth > 0 ? 1 : 0;
+            else if (c == ';' && depth == 0)
+                end = scanned;
         }
         return end != std::string_view::npos;
     }
@@ -130,7 +135,7 @@ bool parse_array(std::string_view s, std::size_t& pos, std::vector<std::size_t>&
             skip();
             if (pos < s.size() && s[pos] == '{') {
                 if (depth + 1 >= kMaxArrayDepth) {
-                    leaf_depth = kMaxArrayDepth;   // tells the caller why
+                    leaf_depth = kMaxArrayDepth;  // tells the caller why
                     return false;
                 }
                 if (!parse_array(s, pos, shape, data, depth + 1, leaf_depth, ragged)) return false;
@@ -185,7 +190,8 @@ DumpValue parse_dump_value(std::string_view v, const std::string& file, std::int
         std::vector<double> data;
         bool parsed = parse_array(v, pos, shape, data, 0, leaf_depth, ragged);
         if (!parsed && leaf_depth == kMaxArrayDepth)
-            throw InputError(file, "array nested deeper than " + std::to_string(kMaxArrayDepth) + " levels in a dumped value",
+            throw InputError(file,
+                             "array nested deeper than " + std::to_string(kMaxArrayDepth) + " levels in a dumped value",
                              line, 1);
         if (parsed && trim(v.substr(pos)).empty()) {
             // {} and {{}, {}}: the deeper levels of an empty array have no count.
@@ -199,7 +205,7 @@ DumpValue parse_dump_value(std::string_view v, const std::string& file, std::int
             d.shape = std::move(shape);
             d.data = std::move(data);
         }
-        return d;   // not numeric (names, strings): kept as Text
+        return d;  // not numeric (names, strings): kept as Text
     }
     double x;
     if (parse_number(v, x)) {
@@ -283,12 +289,13 @@ ConsoleLog parse_anybodycon_log(std::string_view text, const std::string& file) 
         const std::size_t end = scan.end;
         if (end == std::string::npos) {
             if (continues)
-                throw InputError(file, "the value of " + std::string(name) + " never closes (no '" +
-                                           (scan.quote ? std::string(1, scan.quote) : std::string("}")) + ";')",
+                throw InputError(file,
+                                 "the value of " + std::string(name) + " never closes (no '" +
+                                     (scan.quote ? std::string(1, scan.quote) : std::string("}")) + ";')",
                                  lines[i].number, static_cast<std::int64_t>(name.size() + 4));
-            continue;   // a line with '=' that is not a value (free text)
+            continue;  // a line with '=' that is not a value (free text)
         }
-        if (!trim(std::string_view(value).substr(end + 1)).empty()) continue;   // "a = b; more" is not a dump
+        if (!trim(std::string_view(value).substr(end + 1)).empty()) continue;  // "a = b; more" is not a dump
         LogEntry e;
         e.printed = std::string(name);
         e.name = e.printed;
@@ -314,7 +321,8 @@ OutputFile parse_any_output_file(std::string_view text, const std::string& file)
     f.file = file;
     const auto lines = split_lines(text);
     if (lines.empty() || !starts_with(trim(lines[0].text), "---- AnyBody Output File"))
-        throw InputError(file, "not an AnyBody output file (expected \"---- AnyBody Output File\" on the first line)", 1, 1);
+        throw InputError(file, "not an AnyBody output file (expected \"---- AnyBody Output File\" on the first line)",
+                         1, 1);
     enum { Header, Constants, Variables, Data } section = Header;
     std::string sep = ",";
     std::size_t i = 1;
@@ -360,8 +368,9 @@ OutputFile parse_any_output_file(std::string_view text, const std::string& file)
             f.columns.emplace_back(trim(t.substr(sp)));
         }
     }
-    if (section != Data) throw InputError(file, "no data section (the Variables section does not end with a ---- line)",
-                                          lines.empty() ? 1 : lines.back().number, 1);
+    if (section != Data)
+        throw InputError(file, "no data section (the Variables section does not end with a ---- line)",
+                         lines.empty() ? 1 : lines.back().number, 1);
     if (f.columns.empty()) throw InputError(file, "no columns in the Variables section");
     if (sep.empty()) sep = ",";
     bool header_seen = false;
@@ -376,15 +385,17 @@ OutputFile parse_any_output_file(std::string_view text, const std::string& file)
             if (e == std::string_view::npos) break;
             s = e + sep.size();
         }
-        if (fields.size() > f.columns.size() && trim(fields.back()).empty()) fields.pop_back();   // a trailing separator
+        if (fields.size() > f.columns.size() && trim(fields.back()).empty()) fields.pop_back();  // a trailing separator
         double x;
         if (!header_seen && !parse_number(fields[0], x)) {
-            header_seen = true;   // the line of column names (AnyBody may cut it short)
+            header_seen = true;  // the line of column names (AnyBody may cut it short)
             continue;
         }
         if (fields.size() != f.columns.size())
-            throw InputError(file, "expected " + std::to_string(f.columns.size()) + " values on a row, found " +
-                                       std::to_string(fields.size()), lines[i].number, 1);
+            throw InputError(file,
+                             "expected " + std::to_string(f.columns.size()) + " values on a row, found " +
+                                 std::to_string(fields.size()),
+                             lines[i].number, 1);
         for (const auto& fld : fields) {
             if (!parse_number(fld, x))
                 throw InputError(file, "expected a number, found \"" + std::string(trim(fld)) + "\"", lines[i].number,
@@ -412,9 +423,12 @@ ResultsKind sniff_results_kind(std::string_view head) {
 
 const char* to_string(ResultsKind k) {
     switch (k) {
-        case ResultsKind::ConsoleLog: return "AnyBodyCon console log";
-        case ResultsKind::OutputFile: return "AnyBody output file";
-        case ResultsKind::AnyDataH5: return "AnyBody study output (.anydata.h5)";
+        case ResultsKind::ConsoleLog:
+            return "AnyBodyCon console log";
+        case ResultsKind::OutputFile:
+            return "AnyBody output file";
+        case ResultsKind::AnyDataH5:
+            return "AnyBody study output (.anydata.h5)";
     }
     return "?";
 }
@@ -434,13 +448,18 @@ ResultsFile open_results(const std::string& path) {
     }
     r.kind = sniff_results_kind(head);
     switch (r.kind) {
-        case ResultsKind::AnyDataH5: r.h5 = read_anydata_h5_index(path); break;
-        case ResultsKind::OutputFile: r.output = parse_any_output_file(read_file(path), path); break;
+        case ResultsKind::AnyDataH5:
+            r.h5 = read_anydata_h5_index(path);
+            break;
+        case ResultsKind::OutputFile:
+            r.output = parse_any_output_file(read_file(path), path);
+            break;
         case ResultsKind::ConsoleLog: {
             std::string text = read_file(path);
             if (text.find('\0') != std::string::npos)
-                throw InputError(path, "not a text file (an AnyBodyCon log, an AnyBody output file or an .anydata.h5 "
-                                       "was expected)");
+                throw InputError(path,
+                                 "not a text file (an AnyBodyCon log, an AnyBody output file or an .anydata.h5 "
+                                 "was expected)");
             r.log = parse_anybodycon_log(text, path);
             break;
         }
@@ -451,11 +470,16 @@ ResultsFile open_results(const std::string& path) {
 namespace {
 const char* kind_name(DumpValue::Kind k) {
     switch (k) {
-        case DumpValue::Kind::Number: return "number";
-        case DumpValue::Kind::String: return "string";
-        case DumpValue::Kind::Array: return "array";
-        case DumpValue::Kind::Folder: return "folder";
-        case DumpValue::Kind::Text: return "text";
+        case DumpValue::Kind::Number:
+            return "number";
+        case DumpValue::Kind::String:
+            return "string";
+        case DumpValue::Kind::Array:
+            return "array";
+        case DumpValue::Kind::Folder:
+            return "folder";
+        case DumpValue::Kind::Text:
+            return "text";
     }
     return "?";
 }
@@ -484,7 +508,8 @@ std::vector<ResultsFile::Item> ResultsFile::list() const {
     if (log) {
         for (const auto& e : log->values) {
             Item it{e.name, kind_name(e.value.kind), e.value.shape, {}};
-            if (e.value.kind == DumpValue::Kind::String || e.value.kind == DumpValue::Kind::Text) it.note = e.value.text;
+            if (e.value.kind == DumpValue::Kind::String || e.value.kind == DumpValue::Kind::Text)
+                it.note = e.value.text;
             if (e.name != e.printed) it.note = "printed as " + e.printed;
             items.push_back(std::move(it));
         }
@@ -509,12 +534,14 @@ Series ResultsFile::series(const std::string& path) const {
     if (output) {
         for (std::size_t c = 0; c < output->columns.size(); ++c) {
             const std::string& n = output->columns[c];
-            bool hit = n == path || (n.size() > path.size() && n.compare(n.size() - path.size(), path.size(), path) == 0 &&
-                                     n[n.size() - path.size() - 1] == '.');
+            bool hit =
+                n == path || (n.size() > path.size() && n.compare(n.size() - path.size(), path.size(), path) == 0 &&
+                              n[n.size() - path.size() - 1] == '.');
             if (!hit) continue;
             s.resolved = n;
             s.shape = {output->rows};
-            for (std::size_t r = 0; r < output->rows; ++r) s.data.push_back(output->data[r * output->columns.size() + c]);
+            for (std::size_t r = 0; r < output->rows; ++r)
+                s.data.push_back(output->data[r * output->columns.size() + c]);
             return s;
         }
         throw InputError(file, "no column \"" + path + "\"" + closest_note(output->columns, path));

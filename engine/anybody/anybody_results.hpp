@@ -19,11 +19,11 @@ namespace rosemotion {
 /// A value as AnyBodyCon prints it.
 struct DumpValue {
     enum class Kind {
-        Number,   ///< 42.0
-        String,   ///< "text" or 'text'
-        Array,    ///< {1.0, 2.0} or {{...}, {...}}, nested to any depth
-        Folder,   ///< {...}: the members follow as their own dumps
-        Text,     ///< anything else (kept verbatim)
+        Number,  ///< 42.0
+        String,  ///< "text" or 'text'
+        Array,   ///< {1.0, 2.0} or {{...}, {...}}, nested to any depth
+        Folder,  ///< {...}: the members follow as their own dumps
+        Text,    ///< anything else (kept verbatim)
     };
     Kind kind = Kind::Text;
     double number = 0;
@@ -33,8 +33,8 @@ struct DumpValue {
 };
 
 struct LogEntry {
-    std::string name;       ///< the key: the printed name, or the renamed-output name
-    std::string printed;    ///< the name as printed (differs from `name` when renamed)
+    std::string name;     ///< the key: the printed name, or the renamed-output name
+    std::string printed;  ///< the name as printed (differs from `name` when renamed)
     DumpValue value;
     std::int64_t line = 0;  ///< 1-based line of the value in the log
     std::string command;    ///< the macro command that printed it ("" when none came before)
@@ -42,12 +42,12 @@ struct LogEntry {
 
 struct ConsoleLog {
     std::string file;
-    std::string version;                    ///< "8. 2. 0. 13700 (64-bit version)" when the banner has it
-    std::vector<std::string> commands;      ///< every `#### Macro command > ...`, in order
-    std::vector<LogEntry> values;           ///< every dumped/printed `name = value;`, in order
-    std::vector<std::string> errors;        ///< lines starting ERROR or "Model loading skipped"
-    std::vector<std::string> warnings;      ///< lines starting WARNING
-    std::vector<std::string> notices;       ///< lines starting NOTICE
+    std::string version;                ///< "8. 2. 0. 13700 (64-bit version)" when the banner has it
+    std::vector<std::string> commands;  ///< every `#### Macro command > ...`, in order
+    std::vector<LogEntry> values;       ///< every dumped/printed `name = value;`, in order
+    std::vector<std::string> errors;    ///< lines starting ERROR or "Model loading skipped"
+    std::vector<std::string> warnings;  ///< lines starting WARNING
+    std::vector<std::string> notices;   ///< lines starting NOTICE
 
     /// The last value of that name (a later dump of the same name wins, as in AnyPyTools).
     const LogEntry* find(const std::string& name) const;
@@ -66,10 +66,10 @@ ConsoleLog parse_anybodycon_log(std::string_view text, const std::string& file);
 struct OutputFile {
     std::string file;
     std::string study, operation;
-    std::vector<std::pair<std::string, std::string>> constants;   ///< name = value, verbatim
-    std::vector<std::string> columns;                              ///< full model names, col0 first
+    std::vector<std::pair<std::string, std::string>> constants;  ///< name = value, verbatim
+    std::vector<std::string> columns;                            ///< full model names, col0 first
     std::size_t rows = 0;
-    std::vector<double> data;                                      ///< rows x columns, row-major
+    std::vector<double> data;  ///< rows x columns, row-major
 };
 /// Parses an AnyOutputFile (the "---- AnyBody Output File ----" header with
 /// Study/Operation, the Constants and Variables sections and the data rows,
@@ -81,18 +81,18 @@ OutputFile parse_any_output_file(std::string_view text, const std::string& file)
 
 /// One entry of an .anydata.h5 file.
 struct H5Entry {
-    std::string path;         ///< model path (the CompleteName attribute), e.g. Main.MyStudy.Output.Model.Femur.r
-    std::string h5_path;      ///< e.g. /Output/Model/Femur/r
-    std::string class_name;   ///< AnyOutputFloat, AnyFolder, AnyRefObject, ...
+    std::string path;        ///< model path (the CompleteName attribute), e.g. Main.MyStudy.Output.Model.Femur.r
+    std::string h5_path;     ///< e.g. /Output/Model/Femur/r
+    std::string class_name;  ///< AnyOutputFloat, AnyFolder, AnyRefObject, ...
     bool dataset = false;
-    std::vector<std::size_t> shape;   ///< datasets: dimensions (empty = scalar)
-    std::string ref_target;   ///< AnyRefObject: the model path it points to
+    std::vector<std::size_t> shape;  ///< datasets: dimensions (empty = scalar)
+    std::string ref_target;          ///< AnyRefObject: the model path it points to
 };
 
 struct H5Results {
     std::string file;
-    std::string study_output;          ///< CompleteName of /Output, e.g. Main.MyStudy.Output
-    std::vector<H5Entry> entries;      ///< every group and dataset below /, in name order
+    std::string study_output;      ///< CompleteName of /Output, e.g. Main.MyStudy.Output
+    std::vector<H5Entry> entries;  ///< every group and dataset below /, in name order
 };
 /// Opens an .anydata.h5 file (HDF5) and lists its entries. Throws InputError
 /// naming the file when it is not HDF5 or has no /Output group.
@@ -100,12 +100,12 @@ H5Results read_anydata_h5_index(const std::string& path);
 
 /// A numeric array read from any of the three.
 struct Series {
-    std::string path;                 ///< the model path it was found under
-    std::string resolved;             ///< where the data really is (after references), same as path otherwise
-    std::vector<std::size_t> shape;   ///< empty = scalar
-    std::vector<double> data;         ///< row-major
+    std::string path;                ///< the model path it was found under
+    std::string resolved;            ///< where the data really is (after references), same as path otherwise
+    std::vector<std::size_t> shape;  ///< empty = scalar
+    std::vector<double> data;        ///< row-major
     std::size_t rows() const { return shape.empty() ? 1 : shape[0]; }
-    std::size_t columns() const;      ///< product of the dimensions after the first
+    std::size_t columns() const;  ///< product of the dimensions after the first
 };
 
 /// Reads one dataset of an .anydata.h5 by model path (Main.MyStudy.Output.X,
@@ -130,9 +130,9 @@ struct ResultsFile {
 
     struct Item {
         std::string path;
-        std::string type;                  ///< e.g. "AnyOutputFloat", "number", "array", "folder", "column", "ref"
+        std::string type;  ///< e.g. "AnyOutputFloat", "number", "array", "folder", "column", "ref"
         std::vector<std::size_t> shape;
-        std::string note;                  ///< e.g. "-> target" for references, a string's value
+        std::string note;  ///< e.g. "-> target" for references, a string's value
     };
     /// Everything it holds, in file order (h5: name order).
     std::vector<Item> list() const;

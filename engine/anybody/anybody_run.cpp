@@ -48,8 +48,9 @@ const char* to_string(AnyBodyOp op) {
 }
 
 std::vector<AnyBodyOp> default_anybody_ops() {
-    return {AnyBodyOp::Load, AnyBodyOp::InitialConditions, AnyBodyOp::Kinematics, AnyBodyOp::InverseDynamics,
-            AnyBodyOp::Dump, AnyBodyOp::SaveH5};
+    return {AnyBodyOp::Load,       AnyBodyOp::InitialConditions,
+            AnyBodyOp::Kinematics, AnyBodyOp::InverseDynamics,
+            AnyBodyOp::Dump,       AnyBodyOp::SaveH5};
 }
 
 std::vector<AnyBodyOp> parse_anybody_ops(const std::string& list) {
@@ -191,7 +192,8 @@ NStepRewrite rewrite_nstep(const std::string& text, long n) {
         if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
             std::size_t e = text.find("*/", i + 2);
             e = e == std::string::npos ? text.size() : e + 2;
-            line += static_cast<int>(std::count(text.begin() + static_cast<long>(i), text.begin() + static_cast<long>(e), '\n'));
+            line += static_cast<int>(
+                std::count(text.begin() + static_cast<long>(i), text.begin() + static_cast<long>(e), '\n'));
             out.append(text, i, e - i);
             i = e;
             continue;
@@ -249,8 +251,9 @@ AnyBodyCon make_con(const std::string& path, const std::string& by) {
     if (is_exe_name(path)) {
         std::string wine = find_in_path("wine");
         if (wine.empty())
-            throw std::runtime_error(path + " (" + by + ") is a Windows program and wine is not installed (Debian "
-                                            "package wine) to run it");
+            throw std::runtime_error(path + " (" + by +
+                                     ") is a Windows program and wine is not installed (Debian "
+                                     "package wine) to run it");
         c.launcher = {wine};
     }
     return c;
@@ -300,7 +303,7 @@ std::optional<AnyBodyCon> find_anybodycon(const std::string& configured, std::ve
             if (fs::is_regular_file(cand, ec)) found.push_back(cand);
         }
         if (!found.empty()) {
-            std::sort(found.begin(), found.end());   // "AnyBody.7.4" < "AnyBody.8.0": the newest last
+            std::sort(found.begin(), found.end());  // "AnyBody.7.4" < "AnyBody.8.0": the newest last
             return make_con(found.back().string(), "Wine prefix " + prefix.string());
         }
     }

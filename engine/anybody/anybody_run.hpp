@@ -4,9 +4,9 @@
 // what AnyBodyCon does, and AnyBodyCon runs it as a child process.
 #pragma once
 
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
 #include "util/process.hpp"
 
 #include <optional>
@@ -28,9 +28,9 @@ const char* to_string(AnyBodyOp op);
 std::vector<AnyBodyOp> default_anybody_ops();
 
 struct MacroOptions {
-    std::string main_file;     ///< as the macro names it (relative to the macro's folder, normally)
+    std::string main_file;  ///< as the macro names it (relative to the macro's folder, normally)
     std::string study = "Main.Study";
-    std::string output_h5;     ///< as the macro names it ("Save data" --file=...)
+    std::string output_h5;  ///< as the macro names it ("Save data" --file=...)
     std::vector<AnyBodyOp> ops;
 };
 
@@ -56,15 +56,15 @@ std::string macro_quote(const std::string& s);
 struct NStepRewrite {
     std::string text;
     int count = 0;
-    std::vector<int> lines;   ///< 1-based line of each change
+    std::vector<int> lines;  ///< 1-based line of each change
 };
 NStepRewrite rewrite_nstep(const std::string& text, long n);
 
 /// Where AnyBodyCon is, and how to start it.
 struct AnyBodyCon {
-    std::string path;            ///< the console program
-    std::vector<std::string> launcher;   ///< e.g. {"/usr/bin/wine"} for a Windows .exe on Linux; empty = run directly
-    std::string found_by;        ///< "--anybodycon", "ROSEMOTION_ANYBODYCON", "PATH", "Wine prefix ..."
+    std::string path;                   ///< the console program
+    std::vector<std::string> launcher;  ///< e.g. {"/usr/bin/wine"} for a Windows .exe on Linux; empty = run directly
+    std::string found_by;               ///< "--anybodycon", "ROSEMOTION_ANYBODYCON", "PATH", "Wine prefix ..."
 };
 /// Looks for AnyBodyCon: the configured path (the --anybodycon option), then
 /// $ROSEMOTION_ANYBODYCON, then AnyBodyCon / anybodycon / AnyBodyCon.exe in

@@ -3,14 +3,14 @@
 
 #include "util/error.hpp"
 
+#include <pthread.h>
+#include <time.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
-#include <algorithm>
 #include <cstddef>
-#include <pthread.h>
+#include <cstring>
 #include <stdexcept>
-#include <time.h>
 
 namespace rosemotion::capture {
 
@@ -22,21 +22,30 @@ std::int64_t steady_ns() {
 
 const char* to_string(HandChoice c) {
     switch (c) {
-        case HandChoice::Right: return "right";
-        case HandChoice::Left: return "left";
-        case HandChoice::Both: return "both";
+        case HandChoice::Right:
+            return "right";
+        case HandChoice::Left:
+            return "left";
+        case HandChoice::Both:
+            return "both";
     }
     return "?";
 }
 
 const char* to_string(TrackerState s) {
     switch (s) {
-        case TrackerState::Waiting: return "waiting for frames";
-        case TrackerState::NoHand: return "no hand";
-        case TrackerState::RightHandOnly: return "right hand only";
-        case TrackerState::LeftHandOnly: return "left hand only";
-        case TrackerState::NoFingers: return "no fingers";
-        case TrackerState::Tracking: return "tracking";
+        case TrackerState::Waiting:
+            return "waiting for frames";
+        case TrackerState::NoHand:
+            return "no hand";
+        case TrackerState::RightHandOnly:
+            return "right hand only";
+        case TrackerState::LeftHandOnly:
+            return "left hand only";
+        case TrackerState::NoFingers:
+            return "no fingers";
+        case TrackerState::Tracking:
+            return "tracking";
     }
     return "?";
 }
@@ -57,24 +66,36 @@ TrackerState tracker_state(const Frame& frame, HandChoice choice) {
 
 const char* to_string(CaptureState s) {
     switch (s) {
-        case CaptureState::NotStarted: return "not started";
-        case CaptureState::Opening: return "opening";
-        case CaptureState::Streaming: return "streaming";
-        case CaptureState::Stopped: return "stopped";
-        case CaptureState::Failed: return "failed";
+        case CaptureState::NotStarted:
+            return "not started";
+        case CaptureState::Opening:
+            return "opening";
+        case CaptureState::Streaming:
+            return "streaming";
+        case CaptureState::Stopped:
+            return "stopped";
+        case CaptureState::Failed:
+            return "failed";
     }
     return "?";
 }
 
 const char* to_string(CaptureEventKind k) {
     switch (k) {
-        case CaptureEventKind::Opening: return "opening";
-        case CaptureEventKind::Open: return "open";
-        case CaptureEventKind::Device: return "device";
-        case CaptureEventKind::Tracker: return "tracker";
-        case CaptureEventKind::Source: return "source";
-        case CaptureEventKind::Error: return "error";
-        case CaptureEventKind::Stopped: return "stopped";
+        case CaptureEventKind::Opening:
+            return "opening";
+        case CaptureEventKind::Open:
+            return "open";
+        case CaptureEventKind::Device:
+            return "device";
+        case CaptureEventKind::Tracker:
+            return "tracker";
+        case CaptureEventKind::Source:
+            return "source";
+        case CaptureEventKind::Error:
+            return "error";
+        case CaptureEventKind::Stopped:
+            return "stopped";
     }
     return "?";
 }
@@ -318,8 +339,7 @@ void Capture::run_source() {
     }
     try {
         source_->close();
-    } catch (...) {
-    }
+    } catch (...) {}
     for (auto& e : source_->take_events()) push_event(CaptureEventKind::Source, e.text, e.error);
     progress_ns_.store(steady_ns(), std::memory_order_release);
     finish(reason.empty() ? "stopped" : reason, failed);

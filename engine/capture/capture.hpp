@@ -71,10 +71,10 @@ private:
 /// One frame as it travels through the ring and as readers see it: the
 /// take file's records plus where it came from. Trivially copyable.
 struct CaptureRecord {
-    std::int64_t produced_ns = 0;          ///< steady clock (CLOCK_MONOTONIC) when the source delivered it, ns
-    std::int64_t source_index = 0;         ///< 1-based: this is the n-th frame the source delivered
-    std::int64_t drops_before = 0;         ///< frames dropped (ring full) before this one was queued
-    std::int64_t hands_dropped_before = 0; ///< hands beyond kTakeMaxHands before this frame
+    std::int64_t produced_ns = 0;           ///< steady clock (CLOCK_MONOTONIC) when the source delivered it, ns
+    std::int64_t source_index = 0;          ///< 1-based: this is the n-th frame the source delivered
+    std::int64_t drops_before = 0;          ///< frames dropped (ring full) before this one was queued
+    std::int64_t hands_dropped_before = 0;  ///< hands beyond kTakeMaxHands before this frame
     TakeFrameRecord header{};
     TakeHandRecord hands[kTakeMaxHands];
     /// Bytes up to and including the last used hand (what a copy needs).
@@ -99,22 +99,22 @@ const char* to_string(CaptureState s);
 /// What the capture thread tells its consumer, in order, through the event
 /// ring (docs/recording.md 6.5).
 enum class CaptureEventKind {
-    Opening,    ///< the capture thread is opening the source (text: the source's name)
-    Open,       ///< open() returned (text: the device description)
-    Device,     ///< the device description changed (text: the new one)
-    Tracker,    ///< the tracker state changed (text: "tracker: right hand only"...; `tracker` set)
-    Source,     ///< a message of the source (connection made or lost, loop...; `error` if it is a problem)
-    Error,      ///< open() or poll() threw (text: the message; `bad_input` for an InputError)
-    Stopped,    ///< the thread ended (text: the stop reason); always the last event
+    Opening,  ///< the capture thread is opening the source (text: the source's name)
+    Open,     ///< open() returned (text: the device description)
+    Device,   ///< the device description changed (text: the new one)
+    Tracker,  ///< the tracker state changed (text: "tracker: right hand only"...; `tracker` set)
+    Source,   ///< a message of the source (connection made or lost, loop...; `error` if it is a problem)
+    Error,    ///< open() or poll() threw (text: the message; `bad_input` for an InputError)
+    Stopped,  ///< the thread ended (text: the stop reason); always the last event
 };
 const char* to_string(CaptureEventKind k);
 
 struct CaptureEvent {
     CaptureEventKind kind = CaptureEventKind::Source;
-    std::int64_t host_time_us = 0;     ///< host wall clock (Unix epoch)
+    std::int64_t host_time_us = 0;  ///< host wall clock (Unix epoch)
     bool error = false;
-    bool bad_input = false;            ///< Error only: the source's input was bad (InputError: exit status 2)
-    TrackerState tracker = TrackerState::Waiting;   ///< Tracker only
+    bool bad_input = false;  ///< Error only: the source's input was bad (InputError: exit status 2)
+    TrackerState tracker = TrackerState::Waiting;  ///< Tracker only
     char text[240] = {};
 };
 
@@ -212,8 +212,8 @@ private:
     std::thread thread_;
     // 0 running, 1 stop claimed by a requester, 2 stop requested (reason set), 3 ended by itself.
     std::atomic<int> stop_state_{0};
-    char requested_reason_[256] = {};     // written once by the requester that claimed state 1, read after 2
-    char own_reason_[256] = {};           // written by the capture thread before finished_ is set
+    char requested_reason_[256] = {};  // written once by the requester that claimed state 1, read after 2
+    char own_reason_[256] = {};        // written by the capture thread before finished_ is set
     std::atomic<std::int64_t> from_source_{0}, queued_{0}, dropped_{0}, hands_dropped_{0}, events_dropped_{0};
     std::atomic<std::int64_t> progress_ns_{0};
     std::atomic<double> rate_hz_{0};
@@ -222,7 +222,7 @@ private:
     Seqlock<CaptureRecord> latest_;
     Seqlock<Text> device_;
     DurationHistogram work_ns_;
-    CaptureRecord scratch_;                // the capture thread's encoding buffer
+    CaptureRecord scratch_;  // the capture thread's encoding buffer
 };
 
 /// Steady-clock now in ns, and the host wall clock in us (Frame::host_time_us).

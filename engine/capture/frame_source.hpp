@@ -14,9 +14,9 @@
 namespace rosemotion::capture {
 
 enum class PollStatus {
-    Frame,     ///< `out` holds a new frame
-    Timeout,   ///< nothing within the timeout (keep polling)
-    Ended,     ///< a finite source has no more frames
+    Frame,    ///< `out` holds a new frame
+    Timeout,  ///< nothing within the timeout (keep polling)
+    Ended,    ///< a finite source has no more frames
 };
 
 /// Something worth telling the user: connection made or lost, device

@@ -7,11 +7,11 @@
 
 #include "capture/capture.hpp"
 
+#include <dlfcn.h>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <dlfcn.h>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>

@@ -19,10 +19,10 @@ namespace rosemotion::capture {
 
 struct LeapCLibraryInfo {
     bool found = false;
-    std::string path;                    ///< the file dlopen accepted
-    std::string layout;                  ///< "3.x", "4.x-5.1" or "5.2+"
-    std::vector<std::string> searched;   ///< every place tried, in order
-    std::string error;                   ///< why nothing was loaded
+    std::string path;                   ///< the file dlopen accepted
+    std::string layout;                 ///< "3.x", "4.x-5.1" or "5.2+"
+    std::vector<std::string> searched;  ///< every place tried, in order
+    std::string error;                  ///< why nothing was loaded
 };
 
 /// Where LeapC would be loaded from (loads and unloads it to check).

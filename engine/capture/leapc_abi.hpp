@@ -39,7 +39,13 @@ enum EventType : std::uint32_t {
 };
 constexpr std::uint64_t kPolicyBackgroundFrames = 0x1;
 enum VersionPart : std::uint32_t { kClientLibrary = 0, kClientProtocol = 1, kServerLibrary = 2, kServerProtocol = 3 };
-enum DevicePID : std::uint32_t { kPidPeripheral = 0x0003, kPidRigel = 0x1202, kPidSIR170 = 0x1203, kPid3Di = 0x1204, kPidLMC2 = 0x1206 };
+enum DevicePID : std::uint32_t {
+    kPidPeripheral = 0x0003,
+    kPidRigel = 0x1202,
+    kPidSIR170 = 0x1203,
+    kPid3Di = 0x1204,
+    kPidLMC2 = 0x1206
+};
 
 using Connection = void*;  // LEAP_CONNECTION
 using Device = void*;      // LEAP_DEVICE
@@ -77,11 +83,11 @@ template <class D>
 struct HandT {
     std::uint32_t id, flags, type;  // type: 0 left, 1 right
     float confidence;
-    std::uint64_t visible_time;     // us
+    std::uint64_t visible_time;  // us
     float pinch_distance, grab_angle, pinch_strength, grab_strength;
     Palm palm;
-    D digits[5];                    // thumb, index, middle, ring, pinky
-    Bone arm;                       // prev = elbow, next = wrist
+    D digits[5];  // thumb, index, middle, ring, pinky
+    Bone arm;     // prev = elbow, next = wrist
 };
 using Hand = HandT<Digit>;
 using HandV3 = HandT<DigitV3>;
@@ -177,14 +183,22 @@ using FnGetVersion = eLeapRS (*)(Connection, VersionPart, Version*);
 /// Name of a device PID as docs/recording.md 4.5 lists them.
 inline const char* pid_name(std::uint32_t pid) {
     switch (pid) {
-        case kPidPeripheral: return "Leap Motion Controller";
-        case 0x1102: return "Dragonfly";
-        case 0x1201: return "Nightcrawler";
-        case kPidRigel: return "Rigel";
-        case kPidSIR170: return "SIR170";
-        case kPid3Di: return "3Di";
-        case kPidLMC2: return "Leap Motion Controller 2";
-        default: return "unknown device";
+        case kPidPeripheral:
+            return "Leap Motion Controller";
+        case 0x1102:
+            return "Dragonfly";
+        case 0x1201:
+            return "Nightcrawler";
+        case kPidRigel:
+            return "Rigel";
+        case kPidSIR170:
+            return "SIR170";
+        case kPid3Di:
+            return "3Di";
+        case kPidLMC2:
+            return "Leap Motion Controller 2";
+        default:
+            return "unknown device";
     }
 }
 

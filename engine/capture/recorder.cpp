@@ -6,26 +6,36 @@
 
 #include "model/throttle.hpp"
 
+#include <pthread.h>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <pthread.h>
 #include <stdexcept>
 
 namespace rosemotion::capture {
 
 const char* to_string(RecorderEventKind k) {
     switch (k) {
-        case RecorderEventKind::Opening: return "opening";
-        case RecorderEventKind::Open: return "open";
-        case RecorderEventKind::Device: return "device";
-        case RecorderEventKind::Tracker: return "tracker";
-        case RecorderEventKind::Source: return "source";
-        case RecorderEventKind::Error: return "error";
-        case RecorderEventKind::Stopped: return "stopped";
-        case RecorderEventKind::RecordingStarted: return "recording started";
-        case RecorderEventKind::RecordingFailed: return "recording failed";
-        case RecorderEventKind::RecordingStopped: return "recording stopped";
+        case RecorderEventKind::Opening:
+            return "opening";
+        case RecorderEventKind::Open:
+            return "open";
+        case RecorderEventKind::Device:
+            return "device";
+        case RecorderEventKind::Tracker:
+            return "tracker";
+        case RecorderEventKind::Source:
+            return "source";
+        case RecorderEventKind::Error:
+            return "error";
+        case RecorderEventKind::Stopped:
+            return "stopped";
+        case RecorderEventKind::RecordingStarted:
+            return "recording started";
+        case RecorderEventKind::RecordingFailed:
+            return "recording failed";
+        case RecorderEventKind::RecordingStopped:
+            return "recording stopped";
     }
     return "?";
 }
@@ -35,14 +45,14 @@ struct Recorder::Take {
     std::uint64_t number = 0;
     std::string path;
     std::unique_ptr<TakeWriter> writer;
-    std::int64_t from_ns = 0;              // frames produced before this are not part of it
+    std::int64_t from_ns = 0;  // frames produced before this are not part of it
     std::int64_t max_frames = 0;
     std::int64_t max_take_time_us = 0;
     std::int64_t frames = 0, first_ts = 0, last_ts = 0, first_index = 0, last_index = 0;
     std::int64_t drops_at_open = 0, hands_dropped_at_open = 0;
     bool stop_source_at_limit = false;
-    std::string limit_reason;              // set when a limit was reached and the take waits for the source's end
-    FrameThrottle throttle{0};             // docs/recording.md 6.3 state (set per take)
+    std::string limit_reason;   // set when a limit was reached and the take waits for the source's end
+    FrameThrottle throttle{0};  // docs/recording.md 6.3 state (set per take)
 };
 
 namespace {
@@ -154,8 +164,10 @@ std::vector<RecorderEvent> Recorder::events_since(std::uint64_t& cursor, std::ui
         lost = events_.front().sequence - std::max<std::uint64_t>(cursor, 1);
     for (const auto& e : events_)
         if (e.sequence >= cursor) out.push_back(e);
-    if (!out.empty()) cursor = out.back().sequence + 1;
-    else if (cursor < next_event_ && events_.empty()) cursor = next_event_;
+    if (!out.empty())
+        cursor = out.back().sequence + 1;
+    else if (cursor < next_event_ && events_.empty())
+        cursor = next_event_;
     if (missed) *missed = lost;
     return out;
 }
@@ -255,7 +267,8 @@ void Recorder::open_take() {
     t->max_frames = rq.max_frames;
     t->throttle = FrameThrottle(options_.fps);
     t->stop_source_at_limit = rq.stop_source_at_limit;
-    t->max_take_time_us = rq.max_take_time_s > 0 ? static_cast<std::int64_t>(std::llround(rq.max_take_time_s * 1e6)) : 0;
+    t->max_take_time_us =
+        rq.max_take_time_s > 0 ? static_cast<std::int64_t>(std::llround(rq.max_take_time_s * 1e6)) : 0;
     const CaptureStats cs = capture_.stats();
     t->drops_at_open = cs.frames_dropped;
     t->hands_dropped_at_open = cs.hands_dropped;
@@ -350,7 +363,8 @@ void Recorder::handle_capture_event(const CaptureEvent& ce) {
     if (ce.kind == CaptureEventKind::Open && pending_start_ && !take_) open_take();
     if (take_ && (ce.kind == CaptureEventKind::Tracker || ce.kind == CaptureEventKind::Source ||
                   ce.kind == CaptureEventKind::Error || ce.kind == CaptureEventKind::Device))
-        take_->writer->add_event({ce.host_time_us, (ce.error && ce.kind == CaptureEventKind::Error ? "error: " : "") + e.text});
+        take_->writer->add_event(
+            {ce.host_time_us, (ce.error && ce.kind == CaptureEventKind::Error ? "error: " : "") + e.text});
     add_event(std::move(e));
 }
 
@@ -373,7 +387,8 @@ void Recorder::handle_frame(const CaptureRecord& r) {
         // docs/recording.md 6.3: a frame with a chosen hand with fingers, more
         // than floor(1e6/f) us after the last kept one (the first always).
         bool has_hand = false;
-        for (int i = 0; i < r.header.hand_count && i < kTakeMaxHands; ++i) has_hand = has_hand || (r.hands[i].flags & 1);
+        for (int i = 0; i < r.header.hand_count && i < kTakeMaxHands; ++i)
+            has_hand = has_hand || (r.hands[i].flags & 1);
         if (!has_hand || !t.throttle.accept(ts)) return;
     }
     if (t.max_take_time_us > 0 && t.frames > 0 && ts - t.first_ts > t.max_take_time_us) {
@@ -397,7 +412,7 @@ void Recorder::limit_reached(const std::string& reason, const CaptureRecord& r) 
         close_take(reason, r.drops_before, r.hands_dropped_before);
         return;
     }
-    take_->limit_reason = reason;   // later frames are skipped; closed when the capture has ended
+    take_->limit_reason = reason;  // later frames are skipped; closed when the capture has ended
     capture_.request_stop(reason);
 }
 
@@ -427,17 +442,18 @@ void Recorder::drain_main() {
             const CaptureStats cs = capture_.stats();
             if (commands_pending_.load(std::memory_order_acquire)) handle_commands();
             if (take_) {
-                std::string reason = pending_stop_           ? pending_stop_->reason
+                std::string reason = pending_stop_                 ? pending_stop_->reason
                                      : take_->limit_reason.empty() ? cs.stop_reason
                                                                    : take_->limit_reason;
                 close_take(reason, cs.frames_dropped, cs.hands_dropped);
             }
-            fail_pending(cs.failed ? cs.stop_reason : "the source stopped (" + cs.stop_reason + ") before the take was opened");
+            fail_pending(cs.failed ? cs.stop_reason
+                                   : "the source stopped (" + cs.stop_reason + ") before the take was opened");
             {
                 std::lock_guard<std::mutex> lock(command_mutex_);
                 drain_done_ = true;
             }
-            handle_commands();   // requests that came meanwhile fail
+            handle_commands();  // requests that came meanwhile fail
             fail_pending("the recorder has stopped");
             publish_stats(true);
             return;

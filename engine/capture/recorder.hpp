@@ -52,28 +52,28 @@
 namespace rosemotion::capture {
 
 struct RecorderOptions {
-    HandChoice hand = HandChoice::Both;   ///< hands kept in frames (live view and takes), docs/recording.md 6.2
-    double fps = 0;                       ///< frame-rate setting of takes (docs/recording.md 6.3); 0: every frame
-    std::size_t ring_capacity = 4096;     ///< capture -> drain ring, records (a power of two)
+    HandChoice hand = HandChoice::Both;  ///< hands kept in frames (live view and takes), docs/recording.md 6.2
+    double fps = 0;                      ///< frame-rate setting of takes (docs/recording.md 6.3); 0: every frame
+    std::size_t ring_capacity = 4096;    ///< capture -> drain ring, records (a power of two)
     int poll_timeout_ms = 50;
-    bool block_when_full = false;         ///< sources that are not live only (see CaptureOptions)
-    std::int64_t max_frames = 0;          ///< stop the source after this many frames (0: no limit)
-    int drain_period_us = 100;            ///< how long the drain thread sleeps when the ring is empty
-    std::size_t event_history = 4096;     ///< events kept for events_since()
+    bool block_when_full = false;      ///< sources that are not live only (see CaptureOptions)
+    std::int64_t max_frames = 0;       ///< stop the source after this many frames (0: no limit)
+    int drain_period_us = 100;         ///< how long the drain thread sleeps when the ring is empty
+    std::size_t event_history = 4096;  ///< events kept for events_since()
     /// Called on the drain thread with every queued frame, in order (see the
     /// threading contract above). Optional.
     std::function<void(const CaptureRecord&)> on_frame;
 };
 
 struct RecordingRequest {
-    std::string path;                 ///< the take to write
+    std::string path;  ///< the take to write
     /// Metadata of the take. The recorder fills source, device, hand,
     /// fps_setting, nominal_rate_hz, the start time, host and writer
     /// ("rosemotion VERSION") where they are empty/0.
     TakeMetadata metadata;
-    TakeWriterOptions writer;         ///< overwrite, flush and sync periods
-    std::int64_t max_frames = 0;      ///< stop the recording after this many recorded frames (0: no limit)
-    double max_take_time_s = 0;       ///< stop it when a frame is more than this after the first (device clock)
+    TakeWriterOptions writer;     ///< overwrite, flush and sync periods
+    std::int64_t max_frames = 0;  ///< stop the recording after this many recorded frames (0: no limit)
+    double max_take_time_s = 0;   ///< stop it when a frame is more than this after the first (device clock)
     /// At max_frames / max_take_time_s, stop the source too (with the same
     /// reason) and close the take only when the source has stopped, so that
     /// the source's last events are in it (the CLI's one-take recording).
@@ -82,53 +82,59 @@ struct RecordingRequest {
 
 /// A recording that ended (or failed to start).
 struct RecordingSummary {
-    std::uint64_t number = 0;         ///< 1, 2, ... in the order of start_recording()
+    std::uint64_t number = 0;  ///< 1, 2, ... in the order of start_recording()
     std::string path;
-    bool started = false;             ///< the take file was created
-    std::string error;                ///< why it did not start, or a write error at the end
-    std::string stop_reason;          ///< "stopped", "frame count reached", "duration reached", "source ended"...
-    std::int64_t frames_recorded = 0; ///< frames in the take (== its end chunk's frames_recorded)
+    bool started = false;              ///< the take file was created
+    std::string error;                 ///< why it did not start, or a write error at the end
+    std::string stop_reason;           ///< "stopped", "frame count reached", "duration reached", "source ended"...
+    std::int64_t frames_recorded = 0;  ///< frames in the take (== its end chunk's frames_recorded)
     /// Frames the source delivered from the take's first to its last frame
     /// (those the frame-rate setting skipped and those dropped included).
     std::int64_t frames_from_source = 0;
-    std::int64_t frames_dropped = 0;  ///< frames lost in the ring while the take was open
-    std::int64_t hands_dropped = 0;   ///< hands beyond 4 per frame while the take was open
+    std::int64_t frames_dropped = 0;                             ///< frames lost in the ring while the take was open
+    std::int64_t hands_dropped = 0;                              ///< hands beyond 4 per frame while the take was open
     std::int64_t first_timestamp_us = 0, last_timestamp_us = 0;  ///< device clock of the first and last frame
-    std::int64_t bytes = 0;           ///< size of the closed take file
+    std::int64_t bytes = 0;                                      ///< size of the closed take file
 };
 
 enum class RecorderEventKind {
-    Opening, Open, Device, Tracker, Source, Error, Stopped,   ///< from the capture thread (CaptureEventKind)
-    RecordingStarted,   ///< the take file was created (text: its path)
-    RecordingFailed,    ///< it could not be (text: why); `recording` says which
-    RecordingStopped,   ///< the take is closed and complete (text: the stop reason); see last_recording()
+    Opening,
+    Open,
+    Device,
+    Tracker,
+    Source,
+    Error,
+    Stopped,           ///< from the capture thread (CaptureEventKind)
+    RecordingStarted,  ///< the take file was created (text: its path)
+    RecordingFailed,   ///< it could not be (text: why); `recording` says which
+    RecordingStopped,  ///< the take is closed and complete (text: the stop reason); see last_recording()
 };
 const char* to_string(RecorderEventKind k);
 
 struct RecorderEvent {
-    std::uint64_t sequence = 0;       ///< 1, 2, ... (for events_since)
+    std::uint64_t sequence = 0;  ///< 1, 2, ... (for events_since)
     RecorderEventKind kind = RecorderEventKind::Source;
     std::int64_t host_time_us = 0;
     bool error = false;
-    bool bad_input = false;           ///< Error: InputError of the source (exit status 2 in the CLI)
+    bool bad_input = false;  ///< Error: InputError of the source (exit status 2 in the CLI)
     TrackerState tracker = TrackerState::Waiting;
-    std::uint64_t recording = 0;      ///< Recording* events: the recording's number
+    std::uint64_t recording = 0;  ///< Recording* events: the recording's number
     std::string text;
 };
 
 /// What a reader sees at once (each part exact; see CaptureStats for how
 /// the capture counters are read).
 struct RecorderStats {
-    CaptureStats capture;             ///< source state, tracker, frames from source / queued / dropped, rate
-    bool recording = false;           ///< a take is open now
-    std::uint64_t recording_number = 0;   ///< the open (or last) recording
-    std::int64_t take_frames = 0;     ///< frames in the open (or last) take
-    double take_time_s = 0;           ///< its device-clock span (last - first frame)
-    std::int64_t take_bytes = 0;      ///< bytes written to it so far
-    std::int64_t take_dropped = 0;    ///< frames dropped while it was open
-    std::int64_t frames_recorded = 0; ///< frames in every take so far
-    std::int64_t frames_drained = 0;  ///< frames the drain thread took from the ring
-    bool finished = false;            ///< capture ended, ring drained, takes closed: join() returns at once
+    CaptureStats capture;                ///< source state, tracker, frames from source / queued / dropped, rate
+    bool recording = false;              ///< a take is open now
+    std::uint64_t recording_number = 0;  ///< the open (or last) recording
+    std::int64_t take_frames = 0;        ///< frames in the open (or last) take
+    double take_time_s = 0;              ///< its device-clock span (last - first frame)
+    std::int64_t take_bytes = 0;         ///< bytes written to it so far
+    std::int64_t take_dropped = 0;       ///< frames dropped while it was open
+    std::int64_t frames_recorded = 0;    ///< frames in every take so far
+    std::int64_t frames_drained = 0;     ///< frames the drain thread took from the ring
+    bool finished = false;               ///< capture ended, ring drained, takes closed: join() returns at once
 };
 
 class Recorder {
@@ -186,12 +192,12 @@ private:
     struct Command {
         enum class Kind { Start, Stop } kind;
         std::uint64_t number = 0;
-        std::int64_t at_ns = 0;           // steady clock of the call (0: before start: from the first frame)
+        std::int64_t at_ns = 0;  // steady clock of the call (0: before start: from the first frame)
         RecordingRequest request;
         std::string reason;
     };
-    struct Take;                          // the open recording (recorder.cpp)
-    struct DrainStats {                   // published by the drain thread (seqlock)
+    struct Take;         // the open recording (recorder.cpp)
+    struct DrainStats {  // published by the drain thread (seqlock)
         bool recording;
         std::uint64_t recording_number;
         std::int64_t take_frames, take_first_ts, take_last_ts, take_bytes, take_dropped, frames_recorded,
@@ -222,8 +228,8 @@ private:
     std::mutex command_mutex_;
     std::vector<Command> commands_;
     std::atomic<bool> commands_pending_{false};
-    std::uint64_t next_number_ = 1;       // under command_mutex_
-    bool drain_done_ = false;             // under command_mutex_
+    std::uint64_t next_number_ = 1;  // under command_mutex_
+    bool drain_done_ = false;        // under command_mutex_
 
     // Drain thread state.
     std::unique_ptr<Take> take_;

@@ -2,13 +2,13 @@
 #include "capture/replay.hpp"
 
 #include "capture/capture.hpp"
-#include "util/error.hpp"
 #include "formats/take/take_file.hpp"
+#include "util/error.hpp"
 
+#include <time.h>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <time.h>
 
 namespace rosemotion::capture {
 
@@ -56,10 +56,10 @@ PollStatus ReplaySource::poll(Frame& out, int timeout_ms) {
         const std::int64_t due = start_ns_ + static_cast<std::int64_t>(std::llround(take_us * 1000.0 / options_.speed));
         const std::int64_t now = steady_ns();
         if (now < due) {
-            const std::int64_t wake = std::min<std::int64_t>(due, now + static_cast<std::int64_t>(timeout_ms) * 1000000);
+            const std::int64_t wake =
+                std::min<std::int64_t>(due, now + static_cast<std::int64_t>(timeout_ms) * 1000000);
             timespec ts{static_cast<time_t>(wake / 1000000000), static_cast<long>(wake % 1000000000)};
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-            }
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
             if (wake < due) return PollStatus::Timeout;
         }
     }

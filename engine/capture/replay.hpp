@@ -11,7 +11,7 @@ namespace rosemotion::capture {
 
 struct ReplayOptions {
     std::string path;
-    double speed = 1.0;   ///< 2 = twice as fast; 0 = as fast as possible
+    double speed = 1.0;  ///< 2 = twice as fast; 0 = as fast as possible
     bool loop = false;
 };
 

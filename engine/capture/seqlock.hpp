@@ -92,8 +92,8 @@ public:
     /// Writer thread only.
     void record(std::int64_t ns) {
         const int b = bucket(ns);
-        buckets_[static_cast<std::size_t>(b)].store(buckets_[static_cast<std::size_t>(b)].load(std::memory_order_relaxed) + 1,
-                                                    std::memory_order_relaxed);
+        buckets_[static_cast<std::size_t>(b)].store(
+            buckets_[static_cast<std::size_t>(b)].load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
         count_.store(count_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
         sum_.store(sum_.load(std::memory_order_relaxed) + static_cast<std::uint64_t>(ns < 0 ? 0 : ns),
                    std::memory_order_relaxed);
@@ -111,7 +111,8 @@ public:
     double percentile_ns(double p) const {
         std::array<std::uint64_t, kBuckets> b;
         std::uint64_t n = 0;
-        for (int i = 0; i < kBuckets; ++i) n += b[static_cast<std::size_t>(i)] = buckets_[static_cast<std::size_t>(i)].load(std::memory_order_relaxed);
+        for (int i = 0; i < kBuckets; ++i)
+            n += b[static_cast<std::size_t>(i)] = buckets_[static_cast<std::size_t>(i)].load(std::memory_order_relaxed);
         if (n == 0) return 0;
         const auto want = static_cast<std::uint64_t>(p * static_cast<double>(n - 1)) + 1;
         std::uint64_t seen = 0;
@@ -126,7 +127,7 @@ private:
     static int bucket(std::int64_t ns) {
         if (ns < kSub) return ns < 0 ? 0 : static_cast<int>(ns);
         const auto v = static_cast<std::uint64_t>(ns);
-        const int top = 63 - __builtin_clzll(v);                  // >= 3
+        const int top = 63 - __builtin_clzll(v);  // >= 3
         const int sub = static_cast<int>((v >> (top - 3)) & (kSub - 1));
         const int b = (top - 2) * kSub + sub;
         return b < kBuckets ? b : kBuckets - 1;

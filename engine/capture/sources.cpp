@@ -9,7 +9,7 @@
 
 namespace rosemotion::capture {
 
-std::unique_ptr<FrameSource> make_websocket_source(const std::string& url);   // websocket.cpp
+std::unique_ptr<FrameSource> make_websocket_source(const std::string& url);  // websocket.cpp
 
 namespace {
 bool starts_with(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }

@@ -3,11 +3,11 @@
 
 #include "capture/capture.hpp"
 
+#include <time.h>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <stdexcept>
-#include <time.h>
 
 namespace rosemotion::capture {
 
@@ -19,9 +19,11 @@ constexpr int kThumb = 0;
 // the pinky, y dorsal, z toward the wrist), measured on the first frame of
 // the real recording pinch-57fps (Leap service 2.0); the bases are moved
 // 20 mm away from the wrist, which Leap places a few cm behind them.
-constexpr double kBoneLength[5][4] = {
-    {0, 48.4, 33.0, 22.7}, {71.3, 41.6, 23.4, 16.6}, {67.6, 46.7, 27.5, 18.2},
-    {60.7, 43.3, 26.8, 18.1}, {56.2, 34.3, 18.9, 16.7}};
+constexpr double kBoneLength[5][4] = {{0, 48.4, 33.0, 22.7},
+                                      {71.3, 41.6, 23.4, 16.6},
+                                      {67.6, 46.7, 27.5, 18.2},
+                                      {60.7, 43.3, 26.8, 18.1},
+                                      {56.2, 34.3, 18.9, 16.7}};
 constexpr double kBaseOffset[5][3] = {
     {-25.2, -17.8, -7.6}, {-17.4, 1.2, -18.0}, {-5.9, 2.7, -20.8}, {5.9, 1.7, -21.8}, {17.4, -5.6, -19.5}};
 constexpr double kBoneWidth[5] = {20.0, 18.0, 17.5, 16.5, 15.0};
@@ -164,13 +166,20 @@ std::optional<SyntheticMotion> parse_synthetic_motion(const std::string& s) {
 
 const char* to_string(SyntheticMotion m) {
     switch (m) {
-        case SyntheticMotion::Mix: return "mix";
-        case SyntheticMotion::OpenToFist: return "fist";
-        case SyntheticMotion::FingerTaps: return "taps";
-        case SyntheticMotion::WristFlexion: return "wrist";
-        case SyntheticMotion::Pronation: return "pronation";
-        case SyntheticMotion::ThumbOpposition: return "thumb";
-        case SyntheticMotion::Rest: return "rest";
+        case SyntheticMotion::Mix:
+            return "mix";
+        case SyntheticMotion::OpenToFist:
+            return "fist";
+        case SyntheticMotion::FingerTaps:
+            return "taps";
+        case SyntheticMotion::WristFlexion:
+            return "wrist";
+        case SyntheticMotion::Pronation:
+            return "pronation";
+        case SyntheticMotion::ThumbOpposition:
+            return "thumb";
+        case SyntheticMotion::Rest:
+            return "rest";
     }
     return "?";
 }
@@ -302,8 +311,8 @@ Hand SyntheticHand::hand(const NodeAngles& angles, HandType type, double dx_mm) 
         if (f > 0) curl += (1 - c) / 2;
     }
     h.grab_strength = std::clamp(curl / 4 * 1.6, 0.0, 1.0);
-    h.pinch_strength = std::clamp(1 - norm(h.digits[0].bones[3].next_joint - h.digits[1].bones[3].next_joint) / 80,
-                                  0.0, 1.0);
+    h.pinch_strength =
+        std::clamp(1 - norm(h.digits[0].bones[3].next_joint - h.digits[1].bones[3].next_joint) / 80, 0.0, 1.0);
     return type == HandType::Left ? mirrored(h) : h;
 }
 
@@ -338,7 +347,9 @@ Frame SyntheticSource::frame(std::int64_t k) const {
     const double t = static_cast<double>(f.timestamp_us) * 1e-6;
     NodeAngles a = hand_.angles(t);
     // Palm velocity by central difference of the palm position (mm/s).
-    auto palm_at = [&](double tt) { return hand_.hand(hand_.angles(std::max(0.0, tt)), HandType::Right, 0).palm.position; };
+    auto palm_at = [&](double tt) {
+        return hand_.hand(hand_.angles(std::max(0.0, tt)), HandType::Right, 0).palm.position;
+    };
     const double h = 0.5e-3;
     Vec3 v = (palm_at(t + h) - palm_at(t - h)) / (t >= h ? 2 * h : t + h);
     auto add = [&](HandType type, double dx) {
@@ -359,14 +370,14 @@ Frame SyntheticSource::frame(std::int64_t k) const {
 PollStatus SyntheticSource::poll(Frame& out, int timeout_ms) {
     if (options_.frames > 0 && next_ >= options_.frames) return PollStatus::Ended;
     if (options_.realtime) {
-        const std::int64_t due = start_ns_ + static_cast<std::int64_t>(std::llround(static_cast<double>(next_) * 1e9 /
-                                                                                    options_.rate_hz));
+        const std::int64_t due =
+            start_ns_ + static_cast<std::int64_t>(std::llround(static_cast<double>(next_) * 1e9 / options_.rate_hz));
         std::int64_t now = steady_ns();
         if (now < due) {
-            const std::int64_t wake = std::min<std::int64_t>(due, now + static_cast<std::int64_t>(timeout_ms) * 1000000);
+            const std::int64_t wake =
+                std::min<std::int64_t>(due, now + static_cast<std::int64_t>(timeout_ms) * 1000000);
             timespec ts{static_cast<time_t>(wake / 1000000000), static_cast<long>(wake % 1000000000)};
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-            }
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
             if (wake < due) return PollStatus::Timeout;
         }
     }

@@ -54,10 +54,10 @@ public:
 private:
     SyntheticMotion motion_;
     std::uint64_t seed_;
-    std::array<Mat3, kHandNodes> rest_;         // Rest_j (orthonormal)
-    std::array<double, 5> amplitude_{};         // per motion part, from the seed
+    std::array<Mat3, kHandNodes> rest_;  // Rest_j (orthonormal)
+    std::array<double, 5> amplitude_{};  // per motion part, from the seed
     std::array<double, kHandNodes> tremor_freq_{}, tremor_phase_{};
-    Vec3 elbow_;                                // fixed elbow position, mm
+    Vec3 elbow_;  // fixed elbow position, mm
 };
 
 struct SyntheticOptions {
@@ -65,9 +65,9 @@ struct SyntheticOptions {
     double rate_hz = 120;
     HandType hand = HandType::Right;
     bool both_hands = false;
-    bool realtime = true;       ///< paced by the clock; false: as fast as possible
+    bool realtime = true;  ///< paced by the clock; false: as fast as possible
     std::uint64_t seed = 1;
-    std::int64_t frames = 0;    ///< 0: endless
+    std::int64_t frames = 0;  ///< 0: endless
 };
 
 /// Frame k has timestamp round(k * 1e6 / rate) us, id k + 1, and the hand(s)

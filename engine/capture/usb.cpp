@@ -187,7 +187,8 @@ bool UsbMonitor::start(Callback callback, std::string& why) {
     hotplug_ = libusb_has_capability(LIBUSB_CAP_HAS_HOTPLUG) != 0;
     if (hotplug_) {
         rc = libusb_hotplug_register_callback(
-            m.ctx, static_cast<libusb_hotplug_event>(LIBUSB_HOTPLUG_EVENT_DEVICE_ARRIVED | LIBUSB_HOTPLUG_EVENT_DEVICE_LEFT),
+            m.ctx,
+            static_cast<libusb_hotplug_event>(LIBUSB_HOTPLUG_EVENT_DEVICE_ARRIVED | LIBUSB_HOTPLUG_EVENT_DEVICE_LEFT),
             LIBUSB_HOTPLUG_ENUMERATE, LIBUSB_HOTPLUG_MATCH_ANY, LIBUSB_HOTPLUG_MATCH_ANY, LIBUSB_HOTPLUG_MATCH_ANY,
             &Impl::on_hotplug, &m, &m.handle);
         if (rc != LIBUSB_SUCCESS) hotplug_ = false;

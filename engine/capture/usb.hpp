@@ -18,7 +18,7 @@ namespace rosemotion::capture {
 
 struct UsbLeapDevice {
     std::uint16_t vendor_id = 0, product_id = 0;
-    std::string name;        ///< e.g. "Leap Motion Controller 2"
+    std::string name;  ///< e.g. "Leap Motion Controller 2"
     int bus = 0, address = 0;
     bool tracking_mode = true;  ///< false: bootloader / firmware-update state
 };
@@ -30,10 +30,10 @@ enum class UsbStatus { NoAccess, NoSensor, SensorPresent };
 
 struct UsbScan {
     UsbStatus status = UsbStatus::NoAccess;
-    std::string detail;                   ///< why there is no access, or what was found
+    std::string detail;  ///< why there is no access, or what was found
     std::vector<UsbLeapDevice> devices;
-    bool hotplug = false;                 ///< libusb can report plug events here
-    int usb_devices_seen = 0;             ///< all USB devices, Leap or not
+    bool hotplug = false;      ///< libusb can report plug events here
+    int usb_devices_seen = 0;  ///< all USB devices, Leap or not
 };
 
 /// Lists the Leap sensors on the USB buses.

@@ -17,8 +17,8 @@
 #include "capture/frame_source.hpp"
 
 #include "formats/leap/leap_recording.hpp"
-#include "solve/reconstruct.hpp"
 #include "formats/take/take_file.hpp"
+#include "solve/reconstruct.hpp"
 #include "util/text_limits.hpp"
 
 #include <libwebsockets.h>
@@ -97,8 +97,8 @@ public:
         if (queue_.empty() && ctx_) {
             // lws_service waits for the next socket event or timer; the timer
             // bounds the wait by the poll timeout.
-            lws_sul_schedule(ctx_, 0, &timeout_sul_, [](lws_sorted_usec_list_t*) {},
-                             static_cast<lws_usec_t>(timeout_ms) * 1000);
+            lws_sul_schedule(
+                ctx_, 0, &timeout_sul_, [](lws_sorted_usec_list_t*) {}, static_cast<lws_usec_t>(timeout_ms) * 1000);
             lws_service(ctx_, 0);
             if (reconnect_due_) {
                 reconnect_due_ = false;
@@ -121,9 +121,9 @@ public:
             wsi_ = nullptr;
         }
         if (invalid_messages_ > 0)
-            emit("ws: " + std::to_string(invalid_messages_) + " messages from the service were not valid frames and were skipped");
-        if (skipped_ids_ > 0)
-            emit("ws: " + std::to_string(skipped_ids_) + " frame ids were skipped by the stream");
+            emit("ws: " + std::to_string(invalid_messages_) +
+                 " messages from the service were not valid frames and were skipped");
+        if (skipped_ids_ > 0) emit("ws: " + std::to_string(skipped_ids_) + " frame ids were skipped by the stream");
     }
 
 private:
@@ -168,7 +168,7 @@ private:
     }
 
     void on_message(const std::string& text) {
-        if (json_nesting_beyond(text) != std::string::npos) {   // before nlohmann builds a tree of it
+        if (json_nesting_beyond(text) != std::string::npos) {  // before nlohmann builds a tree of it
             note_invalid(text, "JSON nested too deep");
             return;
         }
@@ -191,8 +191,8 @@ private:
                                       ? "Leap service " + j["serviceVersion"].get<std::string>()
                                       : "Ultraleap WebSocket bridge";
             int v = j["version"].is_number() ? j["version"].get<int>() : protocol_version_;
-            device_ = service + ", protocol v" + std::to_string(v) + " at " + where_.host + ":" +
-                      std::to_string(where_.port);
+            device_ =
+                service + ", protocol v" + std::to_string(v) + " at " + where_.host + ":" + std::to_string(where_.port);
             emit("ws: connected to " + device_);
             // Exact strings: the bridge compares them verbatim.
             send("{\"background\":true}");
@@ -205,11 +205,13 @@ private:
             const json state = e.contains("state") ? e["state"] : json();
             if (type == "deviceEvent" && state.is_object()) {
                 bool attached = state.value("attached", false), streaming = state.value("streaming", false);
-                std::string kind = state.contains("type") && state["type"].is_string() ? state["type"].get<std::string>() : "device";
+                std::string kind =
+                    state.contains("type") && state["type"].is_string() ? state["type"].get<std::string>() : "device";
                 emit(std::string("ws: ") + kind + (attached ? " attached" : " removed") +
                      (attached ? (streaming ? ", streaming" : ", not streaming") : ""));
             } else if (type == "deviceConnect") {
-                emit(std::string("ws: device ") + (state.is_boolean() && state.get<bool>() ? "connected" : "disconnected"));
+                emit(std::string("ws: device ") +
+                     (state.is_boolean() && state.get<bool>() ? "connected" : "disconnected"));
             }
             return;
         }
@@ -270,8 +272,8 @@ private:
                     const std::string& m = self->outgoing_.front();
                     std::string buf(LWS_PRE + m.size(), '\0');
                     std::memcpy(buf.data() + LWS_PRE, m.data(), m.size());
-                    if (lws_write(wsi, reinterpret_cast<unsigned char*>(buf.data()) + LWS_PRE, m.size(), LWS_WRITE_TEXT) <
-                        static_cast<int>(m.size()))
+                    if (lws_write(wsi, reinterpret_cast<unsigned char*>(buf.data()) + LWS_PRE, m.size(),
+                                  LWS_WRITE_TEXT) < static_cast<int>(m.size()))
                         return -1;
                     self->outgoing_.pop_front();
                     if (!self->outgoing_.empty()) lws_callback_on_writable(wsi);
@@ -302,9 +304,9 @@ private:
                     break;
                 }
                 if (was) {
-                    self->emit("ws: connection lost (close code " + std::to_string(self->close_code_) +
-                                   "): reconnecting",
-                               true);
+                    self->emit(
+                        "ws: connection lost (close code " + std::to_string(self->close_code_) + "): reconnecting",
+                        true);
                     self->last_problem_.clear();
                     self->device_ = "Leap WebSocket service at " + self->where_.host + ":" +
                                     std::to_string(self->where_.port) + " (reconnecting)";
@@ -320,7 +322,7 @@ private:
     }
 
     std::string url_;
-    ReconstructHistory history_;   // rebuilt bases of old protocols continue over the frames (docs/skeleton.md 7.2)
+    ReconstructHistory history_;  // rebuilt bases of old protocols continue over the frames (docs/skeleton.md 7.2)
     WsUrl where_;
     std::string path_;
     int protocol_version_ = 6;

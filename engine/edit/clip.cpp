@@ -7,9 +7,7 @@ namespace rosemotion {
 
 namespace {
 
-std::string range_text(int first, int last) {
-    return "[" + std::to_string(first) + ", " + std::to_string(last) + "]";
-}
+std::string range_text(int first, int last) { return "[" + std::to_string(first) + ", " + std::to_string(last) + "]"; }
 
 }  // namespace
 

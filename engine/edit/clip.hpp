@@ -120,8 +120,7 @@ public:
     std::size_t memory_bytes() const;
 
     bool operator==(const Clip& o) const {
-        return segments_ == o.segments_ && in_ == o.in_ && out_ == o.out_ && markers_ == o.markers_ &&
-               name_ == o.name_;
+        return segments_ == o.segments_ && in_ == o.in_ && out_ == o.out_ && markers_ == o.markers_ && name_ == o.name_;
     }
 
 private:

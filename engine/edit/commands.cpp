@@ -38,8 +38,7 @@ namespace {
 
 Clip& clip_at(EditState& s, int clip) {
     if (clip < 0 || clip >= static_cast<int>(s.clips.size()))
-        throw EditError("no clip " + std::to_string(clip) + " (the edit has " + std::to_string(s.clips.size()) +
-                        ")");
+        throw EditError("no clip " + std::to_string(clip) + " (the edit has " + std::to_string(s.clips.size()) + ")");
     return s.clips[static_cast<std::size_t>(clip)];
 }
 
@@ -50,8 +49,8 @@ double time_at(const Clip& c, int position, const FrameTimeline& src) {
 
 std::string span_text(const Clip& c, int first, int last, const FrameTimeline& src) {
     int n = last - first + 1;
-    return format_clock(time_at(c, first, src)) + "-" + format_clock(time_at(c, last, src)) + " (" +
-           std::to_string(n) + (n == 1 ? " frame)" : " frames)");
+    return format_clock(time_at(c, first, src)) + "-" + format_clock(time_at(c, last, src)) + " (" + std::to_string(n) +
+           (n == 1 ? " frame)" : " frames)");
 }
 
 int get_int(const json& j, const char* key) {
@@ -75,8 +74,8 @@ public:
     void apply(EditState& s, const FrameTimeline& src) override {
         Clip& c = clip_at(s, clip_);
         Clip before = c;
-        std::string span = (first_ >= 0 && last_ < c.frames() && first_ <= last_) ? span_text(c, first_, last_, src)
-                                                                                   : std::string();
+        std::string span =
+            (first_ >= 0 && last_ < c.frames() && first_ <= last_) ? span_text(c, first_, last_, src) : std::string();
         std::size_t markers_before = c.markers().size();
         if (keep_)
             c.keep_range(first_, last_);
@@ -204,7 +203,9 @@ public:
     void revert(EditState& s) override { clip_at(s, clip_).move_marker(id_, from_); }
     std::size_t memory_bytes() const override { return sizeof(*this) + label_.capacity(); }
     json to_json() const override { return {{"op", "marker_move"}, {"clip", clip_}, {"id", id_}, {"at", position_}}; }
-    std::string merge_key() const override { return "marker_move:" + std::to_string(clip_) + ":" + std::to_string(id_); }
+    std::string merge_key() const override {
+        return "marker_move:" + std::to_string(clip_) + ":" + std::to_string(id_);
+    }
     void merge(const Command& next) override {
         const auto& n = dynamic_cast<const MoveMarkerCommand&>(next);
         position_ = n.position_;
@@ -232,9 +233,7 @@ public:
     std::size_t memory_bytes() const override {
         return sizeof(*this) + text_.capacity() + old_.capacity() + label_.capacity();
     }
-    json to_json() const override {
-        return {{"op", "marker_rename"}, {"clip", clip_}, {"id", id_}, {"label", text_}};
-    }
+    json to_json() const override { return {{"op", "marker_rename"}, {"clip", clip_}, {"id", id_}, {"label", text_}}; }
     // Typing a name: consecutive renames of one marker are one step.
     std::string merge_key() const override {
         return "marker_rename:" + std::to_string(clip_) + ":" + std::to_string(id_);
@@ -258,9 +257,7 @@ public:
         label_ = "Delete marker \"" + removed_.label + "\"";
     }
     void revert(EditState& s) override { clip_at(s, clip_).add_marker(removed_); }
-    std::size_t memory_bytes() const override {
-        return sizeof(*this) + removed_.label.capacity() + label_.capacity();
-    }
+    std::size_t memory_bytes() const override { return sizeof(*this) + removed_.label.capacity() + label_.capacity(); }
     json to_json() const override { return {{"op", "marker_delete"}, {"clip", clip_}, {"id", id_}}; }
 
 private:
@@ -363,8 +360,7 @@ std::unique_ptr<Command> command_from_json(const json& j) {
     if (op == "in_out") return make_set_in_out(get_int(j, "clip"), get_int(j, "in"), get_int(j, "out"));
     if (op == "marker_add") return make_add_marker(get_int(j, "clip"), get_int(j, "at"), get_string(j, "label"));
     if (op == "marker_move") return make_move_marker(get_int(j, "clip"), get_int(j, "id"), get_int(j, "at"));
-    if (op == "marker_rename")
-        return make_rename_marker(get_int(j, "clip"), get_int(j, "id"), get_string(j, "label"));
+    if (op == "marker_rename") return make_rename_marker(get_int(j, "clip"), get_int(j, "id"), get_string(j, "label"));
     if (op == "marker_delete") return make_delete_marker(get_int(j, "clip"), get_int(j, "id"));
     if (op == "reference") {
         auto m = parse_reference_mode(get_string(j, "mode"));
@@ -390,7 +386,8 @@ json state_to_json(const EditState& s) {
         json markers = json::array();
         for (const Marker& m : c.markers())
             markers.push_back({{"id", m.id}, {"source_frame", m.source_frame}, {"label", m.label}});
-        clips.push_back({{"name", c.name()}, {"segments", segs}, {"in", c.in()}, {"out", c.out()}, {"markers", markers}});
+        clips.push_back(
+            {{"name", c.name()}, {"segments", segs}, {"in", c.in()}, {"out", c.out()}, {"markers", markers}});
     }
     return {{"clips", clips},
             {"current", s.current},
@@ -410,7 +407,8 @@ EditState state_from_json(const json& j, int source_frames) {
             Clip c(std::move(segs), source_frames, jc.at("name").get<std::string>());
             c.set_in_out(jc.at("in").get<int>(), jc.at("out").get<int>());
             for (const json& m : jc.at("markers"))
-                c.add_marker(Marker{m.at("id").get<int>(), m.at("source_frame").get<int>(), m.at("label").get<std::string>()});
+                c.add_marker(
+                    Marker{m.at("id").get<int>(), m.at("source_frame").get<int>(), m.at("label").get<std::string>()});
             s.clips.push_back(std::move(c));
         }
         s.current = j.at("current").get<int>();

@@ -6,18 +6,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <condition_variable>
-#include <mutex>
-#include <thread>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fcntl.h>
-#include <unistd.h>
+#include <mutex>
+#include <thread>
 
 namespace rosemotion {
 
@@ -145,7 +145,8 @@ namespace {
 
 class FileJournal final : public JournalSink {
 public:
-    FileJournal(std::string path, std::int64_t size, JournalSync sync) : path_(std::move(path)), size_(size), sync_(sync) {
+    FileJournal(std::string path, std::int64_t size, JournalSync sync)
+        : path_(std::move(path)), size_(size), sync_(sync) {
         fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
         if (fd_ < 0) throw std::runtime_error(path_ + ": cannot open the edit journal: " + std::strerror(errno));
         if (sync_ == JournalSync::Background) flusher_ = std::thread([this] { flush_loop(); });
@@ -201,8 +202,7 @@ private:
     [[noreturn]] void fail(const char* what) {
         int e = errno;
         // Take back a partial line so the next entry starts on a line of its own.
-        if (::ftruncate(fd_, size_) != 0) {
-        }
+        if (::ftruncate(fd_, size_) != 0) {}
         throw std::runtime_error(path_ + ": " + what + ": " + std::strerror(e));
     }
     std::string path_;
@@ -219,9 +219,7 @@ private:
 
 std::string absolute_of(const std::string& p) { return fs::absolute(fs::path(p)).lexically_normal().string(); }
 
-std::string folder_of(const std::string& edit_path) {
-    return fs::path(absolute_of(edit_path)).parent_path().string();
-}
+std::string folder_of(const std::string& edit_path) { return fs::path(absolute_of(edit_path)).parent_path().string(); }
 
 /// The header line (without '\n'). "format" and "version" come first, so a
 /// reader can tell what the file is from its first bytes.
@@ -249,8 +247,9 @@ struct ParsedHeader {
 std::uint64_t parse_hash(const std::string& file, const std::string& s) {
     // Every digit checked first: std::stoull alone would throw its own
     // exception on "xxh64:zz..." and read "xxh64:1zzz..." as 1.
-    const bool hex = s.size() == 22 && s.rfind("xxh64:", 0) == 0 &&
-                     std::all_of(s.begin() + 6, s.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); });
+    const bool hex = s.size() == 22 && s.rfind("xxh64:", 0) == 0 && std::all_of(s.begin() + 6, s.end(), [](char c) {
+                         return std::isxdigit(static_cast<unsigned char>(c));
+                     });
     if (!hex) throw InputError(file, "source hash \"" + s + "\" is not xxh64:<16 hex digits>", 1);
     return std::stoull(s.substr(6), nullptr, 16);
 }
@@ -258,12 +257,13 @@ std::uint64_t parse_hash(const std::string& file, const std::string& s) {
 ParsedHeader parse_header(const std::string& file, const std::string& text) {
     std::size_t nl = text.find('\n');
     if (text.empty()) throw InputError(file, "empty file, not a rosemotion edit");
-    const bool looks_like_edit = text.compare(0, 1, "{") == 0 &&
-                                 text.substr(0, std::min<std::size_t>(nl, 200)).find("rosemotion-edit") != std::string::npos;
+    const bool looks_like_edit =
+        text.compare(0, 1, "{") == 0 &&
+        text.substr(0, std::min<std::size_t>(nl, 200)).find("rosemotion-edit") != std::string::npos;
     if (!looks_like_edit)
         throw InputError(file, "not a rosemotion edit file (its first line is not an edit header)", 1);
     if (nl == std::string::npos) throw InputError(file, "incomplete header line (no end of line)", 1);
-    check_json_nesting(std::string_view(text).substr(0, nl), file);   // docs/reliability.md 2
+    check_json_nesting(std::string_view(text).substr(0, nl), file);  // docs/reliability.md 2
     json h;
     try {
         h = json::parse(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nl));
@@ -279,10 +279,13 @@ ParsedHeader parse_header(const std::string& file, const std::string& text) {
     try {
         p.header.version = h.at("version").get<int>();
         if (p.header.version > kEditFormatVersion)
-            throw InputError(file, "written by a newer version of rosemotion (edit format version " +
-                                       std::to_string(p.header.version) + "; this build reads up to version " +
-                                       std::to_string(kEditFormatVersion) + ")", 1);
-        if (p.header.version < 1) throw InputError(file, "edit format version " + std::to_string(p.header.version) + " does not exist", 1);
+            throw InputError(file,
+                             "written by a newer version of rosemotion (edit format version " +
+                                 std::to_string(p.header.version) + "; this build reads up to version " +
+                                 std::to_string(kEditFormatVersion) + ")",
+                             1);
+        if (p.header.version < 1)
+            throw InputError(file, "edit format version " + std::to_string(p.header.version) + " does not exist", 1);
         p.header.writer = h.value("writer", "");
         const json& s = h.at("source");
         p.header.stored_path = s.at("path").get<std::string>();
@@ -297,7 +300,8 @@ ParsedHeader parse_header(const std::string& file, const std::string& text) {
     }
     // The source: relative to the edit file's folder first, then the absolute path.
     fs::path rel(p.header.stored_path);
-    std::string resolved = rel.is_absolute() ? rel.string() : (fs::path(folder_of(file)) / rel).lexically_normal().string();
+    std::string resolved =
+        rel.is_absolute() ? rel.string() : (fs::path(folder_of(file)) / rel).lexically_normal().string();
     if (!fs::exists(resolved) && !p.header.stored_absolute_path.empty() && fs::exists(p.header.stored_absolute_path))
         resolved = p.header.stored_absolute_path;
     p.header.source.path = resolved;
@@ -329,14 +333,18 @@ std::unique_ptr<EditFile> EditFile::create(const std::string& edit_path, const s
     return f;
 }
 
-EditHeader EditFile::read_header(const std::string& edit_path) { return parse_edit_header(edit_path, read_file(edit_path)); }
+EditHeader EditFile::read_header(const std::string& edit_path) {
+    return parse_edit_header(edit_path, read_file(edit_path));
+}
 
 std::unique_ptr<EditFile> EditFile::open(const std::string& edit_path, const EditSourceLoader& load,
                                          EditOpenOptions options) {
     EditHeader h = read_header(edit_path);
     if (!fs::exists(h.source.path))
-        throw InputError(edit_path, "its source \"" + h.stored_path + "\" is missing (looked for " + h.source.path +
-                                        (h.stored_absolute_path.empty() ? "" : " and " + h.stored_absolute_path) + ")", 1);
+        throw InputError(edit_path,
+                         "its source \"" + h.stored_path + "\" is missing (looked for " + h.source.path +
+                             (h.stored_absolute_path.empty() ? "" : " and " + h.stored_absolute_path) + ")",
+                         1);
     EditSourceRef actual = h.source;
     actual.hash = hash_file(h.source.path, &actual.bytes);
     std::vector<std::string> warnings;
@@ -344,7 +352,8 @@ std::unique_ptr<EditFile> EditFile::open(const std::string& edit_path, const Edi
         std::string msg = "its source " + h.source.path + " has changed since the edit was made (" +
                           hash_text(actual.hash) + ", " + std::to_string(actual.bytes) + " bytes; the edit expects " +
                           hash_text(h.source.hash) + ", " + std::to_string(h.source.bytes) + " bytes)";
-        if (!options.accept_changed_source) throw InputError(edit_path, msg + "; open it anyway with --accept-changed-source", 1);
+        if (!options.accept_changed_source)
+            throw InputError(edit_path, msg + "; open it anyway with --accept-changed-source", 1);
         warnings.push_back(edit_path + ": warning: " + msg);
     }
     auto source = load(h.source.path);
@@ -353,14 +362,18 @@ std::unique_ptr<EditFile> EditFile::open(const std::string& edit_path, const Edi
     return f;
 }
 
-EditHeader parse_edit_header(const std::string& file, const std::string& text) { return parse_header(file, text).header; }
+EditHeader parse_edit_header(const std::string& file, const std::string& text) {
+    return parse_header(file, text).header;
+}
 
-EditReplay replay_edit_text(const std::string& file, const std::string& text, std::shared_ptr<const FrameTimeline> source,
-                            SessionOptions options) {
+EditReplay replay_edit_text(const std::string& file, const std::string& text,
+                            std::shared_ptr<const FrameTimeline> source, SessionOptions options) {
     ParsedHeader p = parse_header(file, text);
     if (source->frame_count() != p.header.source.frames)
-        throw InputError(file, "its source has " + std::to_string(source->frame_count()) +
-                                   " frames, the edit was made on " + std::to_string(p.header.source.frames), 1);
+        throw InputError(file,
+                         "its source has " + std::to_string(source->frame_count()) + " frames, the edit was made on " +
+                             std::to_string(p.header.source.frames),
+                         1);
     EditReplay r;
     r.header = p.header;
     options.history_budget_bytes = p.header.history_budget_bytes;
@@ -386,7 +399,8 @@ EditReplay replay_edit_text(const std::string& file, const std::string& text, st
         }
         check_json_nesting(std::string_view(text).substr(pos, nl - pos), file, line_no - 1);
         try {
-            json j = json::parse(text.begin() + static_cast<std::ptrdiff_t>(pos), text.begin() + static_cast<std::ptrdiff_t>(nl));
+            json j = json::parse(text.begin() + static_cast<std::ptrdiff_t>(pos),
+                                 text.begin() + static_cast<std::ptrdiff_t>(nl));
             std::string op = j.value("op", "");
             if (op == "undo")
                 s.replay_undo(j.at("count").get<int>());

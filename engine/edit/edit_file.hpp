@@ -29,21 +29,21 @@ std::string hash_text(std::uint64_t h);
 
 /// The source an edit refers to.
 struct EditSourceRef {
-    std::string path;           ///< absolute path of the source file (resolved)
-    std::uint64_t hash = 0;     ///< XXH64 of its bytes
-    std::int64_t bytes = 0;     ///< its size
-    int frames = 0;             ///< source frames it holds
+    std::string path;        ///< absolute path of the source file (resolved)
+    std::uint64_t hash = 0;  ///< XXH64 of its bytes
+    std::int64_t bytes = 0;  ///< its size
+    int frames = 0;          ///< source frames it holds
 };
 
 /// What the header line says.
 struct EditHeader {
     int version = 0;
     std::string writer;
-    std::string stored_path;            ///< "path" as written (relative to the edit file when possible)
-    std::string stored_absolute_path;   ///< "absolute_path" as written
-    EditSourceRef source;               ///< path resolved against the edit file's folder
+    std::string stored_path;           ///< "path" as written (relative to the edit file when possible)
+    std::string stored_absolute_path;  ///< "absolute_path" as written
+    EditSourceRef source;              ///< path resolved against the edit file's folder
     std::size_t history_budget_bytes = 0;
-    int journal_lines = 0;              ///< complete entries after the header
+    int journal_lines = 0;  ///< complete entries after the header
 };
 
 /// How durable each journal append is.
@@ -78,14 +78,14 @@ EditHeader parse_edit_header(const std::string& file, const std::string& text);
 struct EditReplay {
     EditHeader header;
     std::unique_ptr<EditSession> session;
-    std::size_t complete_bytes = 0;       ///< where the last complete line ends
-    std::vector<std::string> warnings;    ///< an incomplete last line (ignored)
+    std::size_t complete_bytes = 0;     ///< where the last complete line ends
+    std::vector<std::string> warnings;  ///< an incomplete last line (ignored)
 };
 /// What EditFile::open_with_source does with the file's bytes, without
 /// touching the file (the fuzzers run it on arbitrary bytes): the source must
 /// have the header's frame count. Throws InputError naming `file` and the line.
-EditReplay replay_edit_text(const std::string& file, const std::string& text, std::shared_ptr<const FrameTimeline> source,
-                            SessionOptions options = {});
+EditReplay replay_edit_text(const std::string& file, const std::string& text,
+                            std::shared_ptr<const FrameTimeline> source, SessionOptions options = {});
 
 /// An edit session bound to its .rmedit file.
 class EditFile {

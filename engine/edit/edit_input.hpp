@@ -37,8 +37,8 @@ bool file_is_edit(const std::string& path);
 /// An opened edit, ready to export.
 struct OpenedEdit {
     std::unique_ptr<EditFile> file;
-    std::shared_ptr<const FrameStore> store;   ///< the source's frames
-    std::vector<int> source_frames;            ///< the current clip's in/out range, clip order
+    std::shared_ptr<const FrameStore> store;  ///< the source's frames
+    std::vector<int> source_frames;           ///< the current clip's in/out range, clip order
     /// The whole current clip (clip order) and its in/out positions in it:
     /// what an export solves over (SolveOptions::list_in / list_out), so that
     /// the first accepted frame is the clip's, as for --range

@@ -89,8 +89,8 @@ void EditSession::undo(int count) {
 
 void EditSession::redo(int count) {
     if (count < 1 || count > history_.undone_count())
-        throw EditError("cannot redo " + std::to_string(count) + " steps (" +
-                        std::to_string(history_.undone_count()) + " to redo)");
+        throw EditError("cannot redo " + std::to_string(count) + " steps (" + std::to_string(history_.undone_count()) +
+                        " to redo)");
     write_journal(nlohmann::json{{"op", "redo"}, {"count", count}}.dump());
     replay_redo(count);
 }
@@ -125,8 +125,8 @@ void EditSession::replay_undo(int count) {
 
 void EditSession::replay_redo(int count) {
     if (count < 1 || count > history_.undone_count())
-        throw EditError("cannot redo " + std::to_string(count) + " steps (" +
-                        std::to_string(history_.undone_count()) + " to redo)");
+        throw EditError("cannot redo " + std::to_string(count) + " steps (" + std::to_string(history_.undone_count()) +
+                        " to redo)");
     for (int i = 0; i < count; ++i) {
         Command& c = history_.pop_for_redo();
         try {

@@ -21,9 +21,12 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 
 const char* to_string(InputKind kind) {
     switch (kind) {
-        case InputKind::LeapRecording: return "Leap recording";
-        case InputKind::Take: return "take";
-        case InputKind::Bvh: return "BVH";
+        case InputKind::LeapRecording:
+            return "Leap recording";
+        case InputKind::Take:
+            return "take";
+        case InputKind::Bvh:
+            return "BVH";
     }
     return "?";
 }
@@ -55,8 +58,12 @@ LoadedInput parse_input(std::string_view bytes, const std::string& name) {
             in.take = std::move(in.take_file->take);
             in.take_file->take = Take{};
             break;
-        case InputKind::Bvh: in.bvh = parse_bvh(bytes, name); break;
-        case InputKind::LeapRecording: in.take = parse_leap_recording(bytes, name); break;
+        case InputKind::Bvh:
+            in.bvh = parse_bvh(bytes, name);
+            break;
+        case InputKind::LeapRecording:
+            in.take = parse_leap_recording(bytes, name);
+            break;
     }
     return in;
 }

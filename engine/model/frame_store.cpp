@@ -24,8 +24,10 @@ FrameStore::Builder::Builder(Precision precision) : store_(std::make_shared<Fram
 void FrameStore::Builder::reserve(std::size_t frames, std::size_t hands) {
     store_->frames_.reserve(frames);
     store_->hand_flags_.reserve(hands);
-    if (store_->precision_ == Precision::Float) store_->float_hands_.reserve(hands);
-    else store_->double_hands_.reserve(hands);
+    if (store_->precision_ == Precision::Float)
+        store_->float_hands_.reserve(hands);
+    else
+        store_->double_hands_.reserve(hands);
 }
 
 void FrameStore::Builder::set_info(TakeInfo info) { store_->info_ = std::move(info); }
@@ -35,14 +37,20 @@ std::size_t FrameStore::Builder::frames() const { return store_->frames_.size();
 void FrameStore::Builder::add(const TakeFrameRecord& header, const TakeHandRecord* hands) {
     FrameStore& s = *store_;
     const int count = std::min<int>(header.hand_count, kTakeMaxHands);
-    FrameEntry e{header.id, header.timestamp_us, header.host_time_us, header.frame_rate,
-                 static_cast<std::uint32_t>(s.hand_flags_.size()), static_cast<std::uint8_t>(count)};
+    FrameEntry e{header.id,
+                 header.timestamp_us,
+                 header.host_time_us,
+                 header.frame_rate,
+                 static_cast<std::uint32_t>(s.hand_flags_.size()),
+                 static_cast<std::uint8_t>(count)};
     s.frames_.push_back(e);
     for (int i = 0; i < count; ++i) {
         const TakeHandRecord& r = hands[i];
         s.hand_flags_.push_back(flags_of(r.type == 0 ? HandType::Left : HandType::Right, r.flags & 1, r.flags & 2));
-        if (s.precision_ == Precision::Float) s.float_hands_.push_back(r);
-        else s.double_hands_.push_back(decode_hand(r));
+        if (s.precision_ == Precision::Float)
+            s.float_hands_.push_back(r);
+        else
+            s.double_hands_.push_back(decode_hand(r));
     }
 }
 
@@ -56,8 +64,12 @@ void FrameStore::Builder::add(const Frame& frame) {
         return;
     }
     if (frame.hands.size() > 255) throw std::invalid_argument("FrameStore: more than 255 hands in a frame");
-    FrameEntry e{frame.id, frame.timestamp_us, frame.host_time_us, frame.frame_rate,
-                 static_cast<std::uint32_t>(s.hand_flags_.size()), static_cast<std::uint8_t>(frame.hands.size())};
+    FrameEntry e{frame.id,
+                 frame.timestamp_us,
+                 frame.host_time_us,
+                 frame.frame_rate,
+                 static_cast<std::uint32_t>(s.hand_flags_.size()),
+                 static_cast<std::uint8_t>(frame.hands.size())};
     s.frames_.push_back(e);
     for (const Hand& h : frame.hands) {
         s.hand_flags_.push_back(flags_of(h.type, h.has_fingers, h.has_arm));

@@ -28,30 +28,30 @@ enum class Finger : std::uint8_t { Thumb = 0, Index, Middle, Ring, Pinky };
 enum class BoneKind : std::uint8_t { Metacarpal = 0, Proximal, Intermediate, Distal };
 
 struct Bone {
-    Vec3 prev_joint;   ///< end nearer the wrist, mm
-    Vec3 next_joint;   ///< end nearer the tip, mm
+    Vec3 prev_joint;  ///< end nearer the wrist, mm
+    Vec3 next_joint;  ///< end nearer the tip, mm
     double width_mm = 0;
-    Mat3 basis;        ///< legacy convention (see file comment)
+    Mat3 basis;  ///< legacy convention (see file comment)
 };
 
 struct Digit {
-    Bone bones[4];         ///< metacarpal, proximal, intermediate, distal
+    Bone bones[4];  ///< metacarpal, proximal, intermediate, distal
     bool extended = false;
 };
 
 struct Palm {
-    Vec3 position;       ///< mm
+    Vec3 position;  ///< mm
     Vec3 stabilized_position;
-    Vec3 velocity;       ///< mm/s
-    Vec3 normal;         ///< unit, out of the palm
-    Vec3 direction;      ///< unit, palm toward fingers
+    Vec3 velocity;   ///< mm/s
+    Vec3 normal;     ///< unit, out of the palm
+    Vec3 direction;  ///< unit, palm toward fingers
     double width_mm = 0;
 };
 
 struct Arm {
-    Vec3 elbow;          ///< prev joint, mm
-    Vec3 wrist;          ///< next joint, mm
-    Mat3 basis;          ///< legacy convention: z points from wrist to elbow
+    Vec3 elbow;  ///< prev joint, mm
+    Vec3 wrist;  ///< next joint, mm
+    Mat3 basis;  ///< legacy convention: z points from wrist to elbow
     double width_mm = 0;
 };
 
@@ -61,17 +61,17 @@ struct Hand {
     double confidence = 1.0;
     double pinch_strength = 0, grab_strength = 0;
     Palm palm;
-    Digit digits[5];       ///< indexed by Finger
-    bool has_fingers = true;   ///< false: the source gave no digits for this hand ("no fingers")
-    bool has_arm = false;  ///< false: `arm` is meaningless (pre-2.1 services)
+    Digit digits[5];          ///< indexed by Finger
+    bool has_fingers = true;  ///< false: the source gave no digits for this hand ("no fingers")
+    bool has_arm = false;     ///< false: `arm` is meaningless (pre-2.1 services)
     Arm arm;
 };
 
 struct Frame {
     std::int64_t id = 0;
-    std::int64_t timestamp_us = 0;   ///< device clock
-    std::int64_t host_time_us = 0;   ///< host clock when received (0: unknown)
-    double frame_rate = 0;           ///< as reported by the source (0: unknown)
+    std::int64_t timestamp_us = 0;  ///< device clock
+    std::int64_t host_time_us = 0;  ///< host clock when received (0: unknown)
+    double frame_rate = 0;          ///< as reported by the source (0: unknown)
     std::vector<Hand> hands;
 };
 
@@ -101,9 +101,9 @@ inline Hand mirror_x(Hand h) {
 
 /// Per-take facts about where the data came from and what a reader had to do.
 struct TakeInfo {
-    std::string format;         ///< e.g. "leapjs-playback 2 (.json.lz)", "BVH"
-    std::string source;         ///< file path or device description
-    std::string device;         ///< e.g. service version
+    std::string format;  ///< e.g. "leapjs-playback 2 (.json.lz)", "BVH"
+    std::string source;  ///< file path or device description
+    std::string device;  ///< e.g. service version
     double declared_frame_rate = 0;
     std::int64_t declared_frames = -1;
     bool bases_reconstructed = false;  ///< bone bases rebuilt from joint positions
@@ -117,8 +117,7 @@ struct Take {
 
     /// Duration from first to last frame, seconds.
     double duration_s() const {
-        return frames.size() < 2 ? 0.0
-                                 : (frames.back().timestamp_us - frames.front().timestamp_us) * 1e-6;
+        return frames.size() < 2 ? 0.0 : (frames.back().timestamp_us - frames.front().timestamp_us) * 1e-6;
     }
 };
 

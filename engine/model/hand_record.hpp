@@ -13,31 +13,31 @@
 
 namespace rosemotion {
 
-constexpr int kTakeMaxHands = 4;                          ///< hands per frame record
+constexpr int kTakeMaxHands = 4;  ///< hands per frame record
 
 #pragma pack(push, 1)
 /// One frame's fixed part; `hand_count` TakeHandRecords follow it.
 struct TakeFrameRecord {
     std::int64_t id;
-    std::int64_t timestamp_us;   ///< device clock
-    std::int64_t host_time_us;   ///< host wall clock (Unix epoch) when received
-    float frame_rate;            ///< as reported by the source
+    std::int64_t timestamp_us;  ///< device clock
+    std::int64_t host_time_us;  ///< host wall clock (Unix epoch) when received
+    float frame_rate;           ///< as reported by the source
     std::uint8_t hand_count;
-    std::uint8_t flags;          ///< reserved, 0
+    std::uint8_t flags;  ///< reserved, 0
     std::uint16_t reserved;
 };
 
 struct TakeDigitRecord {
-    float joints[5][3];      ///< metacarpal base, MCP, PIP, DIP, tip (bone b: joints b -> b+1)
-    float widths[4];         ///< per bone, mm
-    float rotations[4][4];   ///< per bone: unit quaternion x, y, z, w
+    float joints[5][3];     ///< metacarpal base, MCP, PIP, DIP, tip (bone b: joints b -> b+1)
+    float widths[4];        ///< per bone, mm
+    float rotations[4][4];  ///< per bone: unit quaternion x, y, z, w
 };
 
 struct TakeHandRecord {
     std::int64_t id;
-    std::uint8_t type;       ///< HandType
-    std::uint8_t flags;      ///< bit 0 has_fingers, bit 1 has_arm, bit 2 bones not contiguous
-    std::uint8_t extended;   ///< bit f: digit f extended
+    std::uint8_t type;      ///< HandType
+    std::uint8_t flags;     ///< bit 0 has_fingers, bit 1 has_arm, bit 2 bones not contiguous
+    std::uint8_t extended;  ///< bit f: digit f extended
     std::uint8_t reserved;
     std::uint32_t mirrored;  ///< bit f*4+b (bones), bit 20 (arm): x axis negated after the rotation
     float confidence, pinch_strength, grab_strength;

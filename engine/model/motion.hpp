@@ -21,12 +21,12 @@ inline bool is_rotation(Channel c) { return c >= Channel::Xrotation; }
 inline int channel_axis(Channel c) { return static_cast<int>(c) % 3; }
 
 struct Joint {
-    std::string name;            ///< end sites get "<parent>_Nub" style names from readers
-    int parent = -1;             ///< index into Skeleton::joints, -1 for the root
-    Vec3 offset;                 ///< rest offset from the parent, file units
+    std::string name;  ///< end sites get "<parent>_Nub" style names from readers
+    int parent = -1;   ///< index into Skeleton::joints, -1 for the root
+    Vec3 offset;       ///< rest offset from the parent, file units
     std::vector<Channel> channels;
-    bool end_site = false;       ///< BVH "End Site": no channels, no children
-    int first_channel = 0;       ///< index of this joint's first value in a frame row
+    bool end_site = false;  ///< BVH "End Site": no channels, no children
+    int first_channel = 0;  ///< index of this joint's first value in a frame row
 };
 
 /// Joints in parent-before-child (file declaration) order.
@@ -41,20 +41,18 @@ struct Skeleton {
 
 struct Motion {
     Skeleton skeleton;
-    double frame_time_s = 0;          ///< seconds per frame
+    double frame_time_s = 0;  ///< seconds per frame
     int frames = 0;
-    std::vector<double> values;       ///< frames x skeleton.channel_count(), row-major
+    std::vector<double> values;  ///< frames x skeleton.channel_count(), row-major
 
     double* frame(int f) { return values.data() + static_cast<std::size_t>(f) * skeleton.channel_count(); }
-    const double* frame(int f) const {
-        return values.data() + static_cast<std::size_t>(f) * skeleton.channel_count();
-    }
+    const double* frame(int f) const { return values.data() + static_cast<std::size_t>(f) * skeleton.channel_count(); }
 };
 
 /// World transform of one joint.
 struct JointPose {
-    Mat3 rotation;   ///< global rotation
-    Vec3 position;   ///< global position, file units
+    Mat3 rotation;  ///< global rotation
+    Vec3 position;  ///< global position, file units
 };
 
 /// Forward kinematics of frame `f`: one pass over the joints in parent order.

@@ -14,8 +14,7 @@ namespace rosemotion {
 /// Feed it only the candidates (frames holding the chosen hand), in order.
 class FrameThrottle {
 public:
-    explicit FrameThrottle(double fps)
-        : min_gap_us_(fps > 0 ? static_cast<std::int64_t>(std::floor(1e6 / fps)) : -1) {}
+    explicit FrameThrottle(double fps) : min_gap_us_(fps > 0 ? static_cast<std::int64_t>(std::floor(1e6 / fps)) : -1) {}
     /// True (and the frame becomes the last accepted) if the frame passes.
     bool accept(std::int64_t timestamp_us) {
         if (any_ && min_gap_us_ >= 0 && !(timestamp_us - last_us_ > min_gap_us_)) return false;

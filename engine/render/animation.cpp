@@ -76,8 +76,8 @@ Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, boo
         int p = parents[n];
         if (p == 2) {
             if (has_elbow) bone(2, n, 0.8 * rb, 0.8 * rb, PartColor::Palm);  // wrist to finger bases
-        }
-        else bone(p, n, rb, hand_node_is_end(n) ? 0.85 * rb : rb, hand_node_part(n));
+        } else
+            bone(p, n, rb, hand_node_is_end(n) ? 0.85 * rb : rb, hand_node_part(n));
     }
     // Palm outline: the finger bases and the knuckles (MCP joints), and the
     // thumb's base to the index base, so the palm reads as a surface.
@@ -92,9 +92,7 @@ Figure hand_figure(const std::array<Vec3, kHandNodes>& nodes, HandType side, boo
 
 // ---- take frames -----------------------------------------------------------------
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 struct Animation::HandCache {
     HandTrack track;
@@ -135,7 +133,7 @@ Animation Animation::from_store(std::shared_ptr<const FrameStore> store) {
     for (int f = 0; f < st.frames(); ++f)
         for (int h = 0; h < st.hand_count(f); ++h) {
             if (!st.hand_has_fingers(f, h)) continue;
-            hand_node_positions(st, f, h, pos.data());   // y does not change with the mirror
+            hand_node_positions(st, f, h, pos.data());  // y does not change with the mirror
             for (int n = 2; n < kHandNodes; ++n) lo = std::min(lo, pos[n].y);
         }
     a.floor_y_ = lo;
@@ -179,8 +177,10 @@ int Animation::nearest_frame(double t) const {
     if (time_s(0) >= t) return 0;
     while (lo < hi) {
         int mid = (lo + hi + 1) / 2;
-        if (time_s(mid) <= t) lo = mid;
-        else hi = mid - 1;
+        if (time_s(mid) <= t)
+            lo = mid;
+        else
+            hi = mid - 1;
     }
     if (lo + 1 < n && time_s(lo + 1) - t < t - time_s(lo)) return lo + 1;
     return lo;
@@ -193,7 +193,8 @@ std::vector<Figure> Animation::figures(int frame) const {
     if (take_) {
         for (int h = 0; h < take_->hand_count(frame); ++h)
             if (take_->hand_has_fingers(frame, h))
-                out.push_back(hand_figure(hand_nodes_of(frame, h), take_->hand_type(frame, h), take_->hand_has_arm(frame, h)));
+                out.push_back(
+                    hand_figure(hand_nodes_of(frame, h), take_->hand_type(frame, h), take_->hand_has_arm(frame, h)));
         return out;
     }
     std::vector<JointPose> pose;
@@ -314,8 +315,10 @@ Animation Animation::from_motion(Motion motion) {
     std::vector<JointPose> pose;
     int step = std::max(1, a.motion_->frames / 2000);  // bounded cost on long files
     for (int f = 0; f < std::max(a.motion_->frames, 1); f += step) {
-        if (a.motion_->frames > 0) forward_kinematics(*a.motion_, f, pose);
-        else rest_pose(a.motion_->skeleton, pose);
+        if (a.motion_->frames > 0)
+            forward_kinematics(*a.motion_, f, pose);
+        else
+            rest_pose(a.motion_->skeleton, pose);
         for (std::size_t j = 0; j < pose.size(); ++j) {
             if (a.hand_ && a.hand_node_of_joint_[j] < 2) continue;
             lo = std::min(lo, pose[j].position.y);
@@ -360,7 +363,10 @@ Figure Animation::motion_figure(const std::vector<JointPose>& pose) const {
         fj.name = jt.name;
         fj.label = jt.name.substr(jt.name.find(':') == std::string::npos ? 0 : jt.name.find(':') + 1);
         PartColor fp = finger_part_of(lower(jt.name));
-        fj.part = fp != PartColor::Centre ? fp : sd < 0 ? PartColor::Left : sd > 0 ? PartColor::Right : PartColor::Centre;
+        fj.part = fp != PartColor::Centre ? fp
+                  : sd < 0                ? PartColor::Left
+                  : sd > 0                ? PartColor::Right
+                                          : PartColor::Centre;
         fj.radius = jt.end_site ? 0.75 * rj : rj;
         f.joints.push_back(fj);
     }
@@ -386,8 +392,10 @@ std::vector<Figure> Animation::reference_figures(int frame, std::optional<Refere
                                           "(every channel 0)");
         std::vector<JointPose> rest, now;
         rest_pose(motion_->skeleton, rest);
-        if (motion_->frames > 0) forward_kinematics(*motion_, frame, now);
-        else now = rest;
+        if (motion_->frames > 0)
+            forward_kinematics(*motion_, frame, now);
+        else
+            now = rest;
         std::size_t anchor = 0;
         if (hand_)
             for (std::size_t j = 0; j < rest.size(); ++j)

@@ -6,9 +6,9 @@
 
 #include "model/frame_store.hpp"
 #include "model/hand.hpp"
-#include "solve/solver.hpp"
 #include "model/motion.hpp"
 #include "render/scene.hpp"
+#include "solve/solver.hpp"
 
 #include <map>
 #include <memory>
@@ -67,14 +67,14 @@ public:
 private:
     struct HandCache;
     std::shared_ptr<const FrameStore> take_;
-    Vec3 held_elbow_[2];   ///< per HandType: the elbow estimate of the side's first frame (mirrored for Left)
+    Vec3 held_elbow_[2];  ///< per HandType: the elbow estimate of the side's first frame (mirrored for Left)
     std::shared_ptr<const Motion> motion_;
     std::shared_ptr<const std::vector<int>> clip_;  ///< from_clip: position -> source frame
     int source_of(int frame) const { return clip_ ? (*clip_)[static_cast<std::size_t>(frame)] : frame; }
     bool hand_ = false;
     double floor_y_ = 0;
     std::string source_;
-    std::vector<int> hand_node_of_joint_;   // BVH hand: joint index -> hand node, -1
+    std::vector<int> hand_node_of_joint_;  // BVH hand: joint index -> hand node, -1
     HandType bvh_side_ = HandType::Right;
     std::shared_ptr<std::map<int, std::shared_ptr<HandCache>>> hand_cache_;  // per HandType, lazily
 

@@ -22,10 +22,14 @@ std::optional<ViewPreset> parse_view_preset(const std::string& s) {
 
 const char* to_string(ViewPreset v) {
     switch (v) {
-        case ViewPreset::Front: return "front";
-        case ViewPreset::Side: return "side";
-        case ViewPreset::Top: return "top";
-        case ViewPreset::Sensor: return "sensor";
+        case ViewPreset::Front:
+            return "front";
+        case ViewPreset::Side:
+            return "side";
+        case ViewPreset::Top:
+            return "top";
+        case ViewPreset::Sensor:
+            return "sensor";
     }
     return "?";
 }
@@ -80,10 +84,22 @@ void Camera::zoom(double factor) { distance = std::max(distance * factor, 1e-3);
 
 void apply_preset(Camera& c, ViewPreset p) {
     switch (p) {
-        case ViewPreset::Front: c.azimuth_deg = 0; c.elevation_deg = 20; break;
-        case ViewPreset::Side: c.azimuth_deg = 90; c.elevation_deg = 15; break;
-        case ViewPreset::Top: c.azimuth_deg = 0; c.elevation_deg = 90; break;
-        case ViewPreset::Sensor: c.azimuth_deg = 180; c.elevation_deg = -90; break;
+        case ViewPreset::Front:
+            c.azimuth_deg = 0;
+            c.elevation_deg = 20;
+            break;
+        case ViewPreset::Side:
+            c.azimuth_deg = 90;
+            c.elevation_deg = 15;
+            break;
+        case ViewPreset::Top:
+            c.azimuth_deg = 0;
+            c.elevation_deg = 90;
+            break;
+        case ViewPreset::Sensor:
+            c.azimuth_deg = 180;
+            c.elevation_deg = -90;
+            break;
     }
 }
 

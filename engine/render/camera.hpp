@@ -42,7 +42,7 @@ std::optional<ViewPreset> parse_view_preset(const std::string& s);
 const char* to_string(ViewPreset v);
 
 struct Camera {
-    Vec3 target;                ///< orbit centre, scene units
+    Vec3 target;  ///< orbit centre, scene units
     double azimuth_deg = 0;
     double elevation_deg = 15;
     double distance = 500;      ///< eye to target, scene units

@@ -23,9 +23,12 @@ std::vector<int> decode_utf8(const std::string& s) {
     for (std::size_t i = 0; i < s.size();) {
         unsigned char c = static_cast<unsigned char>(s[i]);
         int cp = '?', len = 1;
-        if (c < 0x80) cp = c;
-        else if ((c >> 5) == 6 && i + 1 < s.size()) { cp = ((c & 0x1F) << 6) | (s[i + 1] & 0x3F); len = 2; }
-        else if ((c >> 4) == 14 && i + 2 < s.size()) {
+        if (c < 0x80)
+            cp = c;
+        else if ((c >> 5) == 6 && i + 1 < s.size()) {
+            cp = ((c & 0x1F) << 6) | (s[i + 1] & 0x3F);
+            len = 2;
+        } else if ((c >> 4) == 14 && i + 2 < s.size()) {
             cp = ((c & 0x0F) << 12) | ((s[i + 1] & 0x3F) << 6) | (s[i + 2] & 0x3F);
             len = 3;
         }
@@ -78,7 +81,10 @@ std::vector<GlyphQuad> FontAtlas::layout(const std::string& text, float x, float
     for (int cp : decode_utf8(text)) {
         int idx = -1;
         for (std::size_t i = 0; i < codepoints_.size(); ++i)
-            if (codepoints_[i] == cp) { idx = static_cast<int>(i); break; }
+            if (codepoints_[i] == cp) {
+                idx = static_cast<int>(i);
+                break;
+            }
         if (idx < 0) idx = '?' - 32;
         stbtt_aligned_quad q;
         stbtt_GetPackedQuad(pc, width_, height_, idx, &cx, &cy, &q, 0);
@@ -93,7 +99,10 @@ float FontAtlas::text_width(const std::string& text) const {
     for (int cp : decode_utf8(text)) {
         int idx = -1;
         for (std::size_t i = 0; i < codepoints_.size(); ++i)
-            if (codepoints_[i] == cp) { idx = static_cast<int>(i); break; }
+            if (codepoints_[i] == cp) {
+                idx = static_cast<int>(i);
+                break;
+            }
         if (idx < 0) idx = '?' - 32;
         w += pc[idx].xadvance;
     }

@@ -3,15 +3,17 @@
 // so rendering needs no font file at run time.
 #include "render/font.hpp"
 
-__asm__(".section .rodata\n"
-        ".balign 16\n"
-        ".global rosemotion_font_ttf_begin\n"
-        "rosemotion_font_ttf_begin:\n"
-        ".incbin \"" ROSEMOTION_FONT_FILE "\"\n"
-        ".global rosemotion_font_ttf_end\n"
-        "rosemotion_font_ttf_end:\n"
-        ".byte 0\n"
-        ".previous\n");
+__asm__(
+    ".section .rodata\n"
+    ".balign 16\n"
+    ".global rosemotion_font_ttf_begin\n"
+    "rosemotion_font_ttf_begin:\n"
+    ".incbin \"" ROSEMOTION_FONT_FILE
+    "\"\n"
+    ".global rosemotion_font_ttf_end\n"
+    "rosemotion_font_ttf_end:\n"
+    ".byte 0\n"
+    ".previous\n");
 
 extern "C" const unsigned char rosemotion_font_ttf_begin[];
 extern "C" const unsigned char rosemotion_font_ttf_end[];

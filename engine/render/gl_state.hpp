@@ -26,8 +26,8 @@ private:
     GLfloat clear_depth_ = 1;
     GLint depth_func_ = 0, unpack_alignment_ = 4;
     GLboolean depth_mask_ = GL_TRUE, color_mask_[4] = {GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE};
-    GLboolean blend_ = 0, cull_ = 0, depth_test_ = 0, stencil_ = 0, scissor_test_ = 0, restart_ = 0,
-              a2c_ = 0, multisample_ = 0;
+    GLboolean blend_ = 0, cull_ = 0, depth_test_ = 0, stencil_ = 0, scissor_test_ = 0, restart_ = 0, a2c_ = 0,
+              multisample_ = 0;
 };
 
 }  // namespace rosemotion::render

@@ -27,8 +27,7 @@ PngWriterThread::PngWriterThread(int level) : level_(level), worker_([this] { lo
 PngWriterThread::~PngWriterThread() {
     try {
         finish();
-    } catch (...) {
-    }
+    } catch (...) {}
 }
 
 void PngWriterThread::push(std::string path, Image img) {

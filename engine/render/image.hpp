@@ -10,7 +10,7 @@ namespace rosemotion::render {
 
 struct Image {
     int width = 0, height = 0;
-    std::vector<std::uint8_t> rgba;   ///< width*height*4, top row first
+    std::vector<std::uint8_t> rgba;  ///< width*height*4, top row first
 
     Image() = default;
     Image(int w, int h) : width(w), height(h), rgba(static_cast<std::size_t>(w) * h * 4, 0) {}
@@ -34,11 +34,11 @@ void write_png(const std::string& path, const Image& image, int level = 2);
 /// R, G, B channels differs by more than `threshold` (0..255).
 struct ImageDiff {
     bool same_size = false;
-    std::int64_t pixels = 0;          ///< pixels compared
-    std::int64_t differing = 0;       ///< pixels above the threshold
+    std::int64_t pixels = 0;     ///< pixels compared
+    std::int64_t differing = 0;  ///< pixels above the threshold
     int max_channel_diff = 0;
-    double mean_abs_diff = 0;         ///< over all RGB channels
-    Image visual;                     ///< the actual image greyed, differing pixels in magenta
+    double mean_abs_diff = 0;  ///< over all RGB channels
+    Image visual;              ///< the actual image greyed, differing pixels in magenta
     double differing_fraction() const { return pixels ? static_cast<double>(differing) / pixels : 1.0; }
 };
 ImageDiff compare_images(const Image& expected, const Image& actual, int threshold);

@@ -5,8 +5,8 @@
 
 #include <GL/osmesa.h>
 
-#include <cstdlib>
 #include <dlfcn.h>
+#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 
@@ -61,13 +61,24 @@ void* osmesa_proc(const char* name) { return reinterpret_cast<void*>(osmesa().ge
 
 OsmesaContext::OsmesaContext(int width, int height) {
     OsmesaLib& lib = osmesa();
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
+                           0};
     context_ = lib.create_attribs(attribs, nullptr);
     if (!context_)
-        throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core context (Mesa too old, or built "
-                                 "without a gallium driver such as llvmpipe?)");
+        throw std::runtime_error(
+            "OSMesa could not create an OpenGL 3.3 core context (Mesa too old, or built "
+            "without a gallium driver such as llvmpipe?)");
     resize(width, height);
 }
 

@@ -69,7 +69,8 @@ struct Renderer::Impl {
     void draw_figures_and_trails(const Scene& scene, const Camera& cam, const Viewport& vp, double radius,
                                  const RenderStyle& style);
     void draw_grid(const Scene& scene, const Camera& cam, const Viewport& vp, double radius, const RenderStyle& style);
-    void draw_ghosts(const Scene& scene, const Camera& cam, const Viewport& vp, double radius, const RenderStyle& style);
+    void draw_ghosts(const Scene& scene, const Camera& cam, const Viewport& vp, double radius,
+                     const RenderStyle& style);
     void draw_gizmo(const Camera& gizmo_cam, const Viewport& gizmo_vp, const Viewport& target);
     Atlas& atlas(int px);
 };
@@ -88,7 +89,8 @@ Renderer::Renderer(GlProcLoader loader, const RendererOptions& options) : impl_(
         throw std::runtime_error("the GL context is OpenGL " + std::to_string(major) + "." + std::to_string(minor) +
                                  "; the renderer needs 3.3 core or newer");
     bool chk = options.check_interface;
-    m.impostor = std::make_unique<ShaderProgram>(gl, embedded_shader("impostor.vert"), embedded_shader("impostor.frag"), chk);
+    m.impostor =
+        std::make_unique<ShaderProgram>(gl, embedded_shader("impostor.vert"), embedded_shader("impostor.frag"), chk);
     m.grid = std::make_unique<ShaderProgram>(gl, embedded_shader("grid.vert"), embedded_shader("grid.frag"), chk);
     m.text = std::make_unique<ShaderProgram>(gl, embedded_shader("text.vert"), embedded_shader("text.frag"), chk);
 
@@ -217,14 +219,17 @@ void Renderer::Impl::draw_impostors(const std::vector<Instance>& inst, const Cam
     impostor->set("u_viewport", static_cast<float>(vp.x), static_cast<float>(vp.y), static_cast<float>(vp.width),
                   static_cast<float>(vp.height));
     impostor->set("u_light_dir", static_cast<float>(light.x), static_cast<float>(light.y), static_cast<float>(light.z));
-    if (ghost_rgb) impostor->set("u_ghost", ghost_rgb[0], ghost_rgb[1], ghost_rgb[2], 1.0f);
-    else impostor->set("u_ghost", 0.0f, 0.0f, 0.0f, 0.0f);
+    if (ghost_rgb)
+        impostor->set("u_ghost", ghost_rgb[0], ghost_rgb[1], ghost_rgb[2], 1.0f);
+    else
+        impostor->set("u_ghost", 0.0f, 0.0f, 0.0f, 0.0f);
     impostor->set("u_pass", pass);
     impostor->set("u_alpha", alpha);
     impostor->check_ready();
     gl.BindVertexArray(vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, instance_vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(),
+                  GL_STREAM_DRAW);
     gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(inst.size()));
 }
 
@@ -275,8 +280,8 @@ void Renderer::Impl::draw_grid(const Scene& scene, const Camera& cam, const View
     gl.DepthMask(GL_FALSE);
     gl.DepthFunc(GL_LEQUAL);
     const Mat4 vpm(cam.view_projection(vp.aspect(), radius));
-    double extent = std::max(scene.grid_spacing * 5 * std::ceil(radius * 3.0 / (scene.grid_spacing * 5)),
-                             scene.grid_spacing * 10);
+    double extent =
+        std::max(scene.grid_spacing * 5 * std::ceil(radius * 3.0 / (scene.grid_spacing * 5)), scene.grid_spacing * 10);
     double sx = scene.grid_spacing * 5;
     Vec3 centre{std::round(cam.target.x / sx) * sx, scene.floor_y, std::round(cam.target.z / sx) * sx};
     grid->use();
@@ -409,7 +414,8 @@ void Renderer::draw(const Scene& scene, const Camera& cam, const Viewport& targe
         char buf[64];
         std::snprintf(buf, sizeof buf, "grid %g%s%s", scene.grid_spacing, scene.unit.empty() ? "" : " ",
                       scene.unit.c_str());
-        draw_text(buf, w - 0.6 * text_px, h - 1.5 * text_px, 0.85 * text_px, style.text, TextAlign::Right, target, true);
+        draw_text(buf, w - 0.6 * text_px, h - 1.5 * text_px, 0.85 * text_px, style.text, TextAlign::Right, target,
+                  true);
     }
 }
 

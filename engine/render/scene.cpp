@@ -8,15 +8,24 @@ namespace rosemotion::render {
 Rgb part_color(PartColor p) {
     auto c = [](int r, int g, int b) { return Rgb{r / 255.0f, g / 255.0f, b / 255.0f}; };
     switch (p) {
-        case PartColor::Thumb: return c(225, 87, 89);
-        case PartColor::Index: return c(242, 142, 43);
-        case PartColor::Middle: return c(89, 161, 79);
-        case PartColor::Ring: return c(78, 121, 167);
-        case PartColor::Pinky: return c(176, 122, 161);
-        case PartColor::Palm: return c(150, 150, 150);
-        case PartColor::Left: return c(78, 121, 167);
-        case PartColor::Right: return c(225, 87, 89);
-        case PartColor::Centre: return c(140, 140, 140);
+        case PartColor::Thumb:
+            return c(225, 87, 89);
+        case PartColor::Index:
+            return c(242, 142, 43);
+        case PartColor::Middle:
+            return c(89, 161, 79);
+        case PartColor::Ring:
+            return c(78, 121, 167);
+        case PartColor::Pinky:
+            return c(176, 122, 161);
+        case PartColor::Palm:
+            return c(150, 150, 150);
+        case PartColor::Left:
+            return c(78, 121, 167);
+        case PartColor::Right:
+            return c(225, 87, 89);
+        case PartColor::Centre:
+            return c(140, 140, 140);
     }
     return c(128, 128, 128);
 }

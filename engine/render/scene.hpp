@@ -26,14 +26,14 @@ struct FigureJoint {
     Vec3 position;
     double radius = 1;
     PartColor part = PartColor::Centre;
-    std::string name;    ///< full name (picking, trails)
-    std::string label;   ///< short text drawn when labels are on
-    bool frame = true;   ///< counts for framing the camera
+    std::string name;   ///< full name (picking, trails)
+    std::string label;  ///< short text drawn when labels are on
+    bool frame = true;  ///< counts for framing the camera
     bool visible = true;
 };
 
 struct FigureBone {
-    int a = 0, b = 0;               ///< joint indices
+    int a = 0, b = 0;  ///< joint indices
     double radius_a = 1, radius_b = 1;
     PartColor part = PartColor::Centre;
 };
@@ -53,15 +53,15 @@ struct Trail {
 
 struct Scene {
     std::vector<Figure> figures;
-    std::vector<Figure> ghosts;   ///< drawn translucent, in one colour
+    std::vector<Figure> ghosts;  ///< drawn translucent, in one colour
     std::vector<Trail> trails;
     bool show_grid = true;
-    bool show_axes = true;        ///< the orientation gizmo in the lower-left corner
+    bool show_axes = true;  ///< the orientation gizmo in the lower-left corner
     bool show_labels = false;
-    bool show_scale = true;       ///< "grid 20 mm" in the lower-right corner
-    double floor_y = 0;           ///< height of the floor grid
-    double grid_spacing = 10;     ///< minor line spacing; major lines every 5
-    std::string unit = "mm";      ///< for the scale text ("" when unknown)
+    bool show_scale = true;    ///< "grid 20 mm" in the lower-right corner
+    double floor_y = 0;        ///< height of the floor grid
+    double grid_spacing = 10;  ///< minor line spacing; major lines every 5
+    std::string unit = "mm";   ///< for the scale text ("" when unknown)
 
     /// Points the camera frames: the bounding boxes of the visible joints
     /// flagged `frame` of figures and ghosts, and the trails.

@@ -123,9 +123,9 @@ std::vector<int> evenly_spaced_frames(int first, int last, int count) {
     std::vector<int> out;
     const int cells = std::min(count, last - first + 1);
     for (int i = 0; i < cells; ++i)
-        out.push_back(first + (cells == 1 ? 0
-                                          : static_cast<int>(std::lround(static_cast<double>(i) * (last - first) /
-                                                                         (cells - 1)))));
+        out.push_back(
+            first +
+            (cells == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(i) * (last - first) / (cells - 1)))));
     return out;
 }
 
@@ -147,7 +147,9 @@ SheetLayout contact_sheet_layout(int cells, int columns, int cell_width, int cel
 
 int SheetLayout::cell_left(int i) const { return gap + (i % columns) * (cell_width + gap); }
 int SheetLayout::cell_top(int i) const { return header_height + (i / columns) * (cell_height + caption_height + gap); }
-Viewport SheetLayout::cell(int i) const { return {cell_left(i), height - cell_top(i) - cell_height, cell_width, cell_height}; }
+Viewport SheetLayout::cell(int i) const {
+    return {cell_left(i), height - cell_top(i) - cell_height, cell_width, cell_height};
+}
 
 void draw_view(Renderer& r, const SceneInputs& in, const ViewOptions& o, const Framing& framing, int frame,
                const Viewport& vp, bool show_scale) {

@@ -31,24 +31,24 @@ enum class GhostSource {
 
 /// How a frame is shown. Defaults are the command line's defaults.
 struct ViewOptions {
-    ViewPreset view = ViewPreset::Front;       ///< camera angles unless `orbit` is set
+    ViewPreset view = ViewPreset::Front;  ///< camera angles unless `orbit` is set
     struct Orbit {
         double azimuth_deg = 0, elevation_deg = 0;  ///< as Camera's (elevation -90..90)
     };
-    std::optional<Orbit> orbit;                ///< overrides the preset's angles
-    std::optional<double> distance;            ///< fixed eye distance (scene units); else framing picks it
+    std::optional<Orbit> orbit;      ///< overrides the preset's angles
+    std::optional<double> distance;  ///< fixed eye distance (scene units); else framing picks it
     bool orthographic = false;
 
     GhostSource ghost = GhostSource::None;
-    std::optional<ReferenceMode> reference;    ///< for GhostSource::Reference; nullopt: first frame (takes)
+    std::optional<ReferenceMode> reference;  ///< for GhostSource::Reference; nullopt: first frame (takes)
 
-    std::string trail_joint;                   ///< full joint name (case-insensitive); empty: no trail
-    double trail_window_s = 1.0;               ///< seconds of trail before the frame (>= 0)
+    std::string trail_joint;      ///< full joint name (case-insensitive); empty: no trail
+    double trail_window_s = 1.0;  ///< seconds of trail before the frame (>= 0)
 
-    bool labels = false;                       ///< joint labels
-    bool grid = true;                          ///< floor grid
-    bool axes = true;                          ///< orientation gizmo
-    bool caption = false;                      ///< "frame N · T s" in the top-left corner (draw_view)
+    bool labels = false;   ///< joint labels
+    bool grid = true;      ///< floor grid
+    bool axes = true;      ///< orientation gizmo
+    bool caption = false;  ///< "frame N · T s" in the top-left corner (draw_view)
 };
 
 /// What is drawn: the main animation and, for GhostSource::Animation, the
@@ -65,7 +65,7 @@ Camera view_camera(const ViewOptions& options);
 /// A camera aimed at content, and the floor grid spacing for its size.
 struct Framing {
     Camera camera;
-    double grid_spacing = 10;   ///< scene units, a "nice" 1/2/5 x 10^k step
+    double grid_spacing = 10;  ///< scene units, a "nice" 1/2/5 x 10^k step
 };
 
 /// Aims `camera` (keeping its angles and projection) so that the scenes of
@@ -95,12 +95,12 @@ std::vector<int> evenly_spaced_frames(int first, int last, int count);
 /// each. Pixel rectangles are measured from the sheet's TOP-left corner.
 struct SheetLayout {
     int cell_width = 0, cell_height = 0, columns = 1, rows = 1;
-    int gap = 4;                  ///< between cells and around them
-    double caption_px = 11;       ///< caption text size
-    int caption_height = 0;       ///< band under each cell
-    double header_px = 12;        ///< header text size
-    int header_height = 0;        ///< band at the top
-    int width = 0, height = 0;    ///< the whole sheet
+    int gap = 4;                ///< between cells and around them
+    double caption_px = 11;     ///< caption text size
+    int caption_height = 0;     ///< band under each cell
+    double header_px = 12;      ///< header text size
+    int header_height = 0;      ///< band at the top
+    int width = 0, height = 0;  ///< the whole sheet
     /// Cell i's viewport in GL convention (lower-left origin) within the sheet.
     Viewport cell(int i) const;
     /// Top edge of cell i, pixels from the sheet's top.

@@ -15,7 +15,9 @@ ShaderSource embedded_shader(const std::string& file) {
 ShaderError::ShaderError(std::string stage, std::string files, std::string log)
     : std::runtime_error(stage == "link" ? "shader program " + files + " failed to link:\n" + log
                                          : "shader " + files + " (" + stage + ") failed to compile:\n" + log),
-      stage_(std::move(stage)), files_(std::move(files)), log_(std::move(log)) {}
+      stage_(std::move(stage)),
+      files_(std::move(files)),
+      log_(std::move(log)) {}
 
 namespace {
 

@@ -30,7 +30,7 @@ ShaderSource embedded_shader(const std::string& file);
 class ShaderError : public std::runtime_error {
 public:
     ShaderError(std::string stage, std::string files, std::string log);
-    const std::string& stage() const { return stage_; }   ///< "vertex", "fragment" or "link"
+    const std::string& stage() const { return stage_; }  ///< "vertex", "fragment" or "link"
     const std::string& files() const { return files_; }
     const std::string& log() const { return log_; }
 

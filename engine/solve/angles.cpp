@@ -12,7 +12,8 @@ JointAngles angles_of(const SolveResult& r, ArmEstimate arm) {
         const HandTrackRows& rows = *r.track.bases.rows_;
         a.arm_measured.resize(static_cast<std::size_t>(r.frames()));
         for (int f = 0; f < r.frames(); ++f)
-            a.arm_measured[static_cast<std::size_t>(f)] = rows.cache->has_arm(rows.side, rows.rows[static_cast<std::size_t>(f)]);
+            a.arm_measured[static_cast<std::size_t>(f)] =
+                rows.cache->has_arm(rows.side, rows.rows[static_cast<std::size_t>(f)]);
     }
     return a;
 }

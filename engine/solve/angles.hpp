@@ -1,8 +1,8 @@
 // A joint-angle table (frames x joints x 3, degrees).
 #pragma once
 
-#include "solve/solver.hpp"
 #include "model/motion.hpp"
+#include "solve/solver.hpp"
 
 #include <cstdint>
 #include <string>
@@ -11,9 +11,9 @@
 namespace rosemotion {
 
 struct JointAngles {
-    std::vector<std::string> joints;   ///< skeleton order
-    std::vector<double> times_s;       ///< per frame, from the first frame
-    std::vector<double> deg;           ///< frames x joints x 3: X, Y, Z rotation, degrees
+    std::vector<std::string> joints;  ///< skeleton order
+    std::vector<double> times_s;      ///< per frame, from the first frame
+    std::vector<double> deg;          ///< frames x joints x 3: X, Y, Z rotation, degrees
     /// A left hand's table: the angles are in the mirrored right-hand
     /// convention (docs/skeleton.md 5); the CSV says so in a first line.
     bool left_hand = false;
@@ -22,9 +22,7 @@ struct JointAngles {
     /// the CSV leaves those cells empty, the AnyBody Wrist and Elbow files
     /// hold the neutral posture there. Empty: every frame measured.
     std::vector<std::uint8_t> arm_measured;
-    bool wrist_measured(int f) const {
-        return arm_measured.empty() || arm_measured[static_cast<std::size_t>(f)] != 0;
-    }
+    bool wrist_measured(int f) const { return arm_measured.empty() || arm_measured[static_cast<std::size_t>(f)] != 0; }
 
     int frames() const { return static_cast<int>(times_s.size()); }
     const double* at(int frame, int joint) const {

@@ -14,9 +14,9 @@ struct ReconstructHistory {
     struct Side {
         bool valid = false;
         std::int64_t id = 0;
-        Vec3 hinge[5];   ///< (palm x, dorsal, palm z) coordinates, right-hand form
+        Vec3 hinge[5];  ///< (palm x, dorsal, palm z) coordinates, right-hand form
     };
-    Side sides[2];       ///< [0] left, [1] right
+    Side sides[2];  ///< [0] left, [1] right
 };
 
 /// Fills every bone basis of `hand` (legacy convention for its type) from its

@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
-#include <unistd.h>
 
 namespace rosemotion {
 
@@ -39,7 +39,8 @@ std::string find_asset(const std::string& file) {
         std::string p = d + "/" + file;
         if (std::filesystem::exists(p)) return p;
     }
-    throw std::runtime_error("cannot find the asset " + file + " (looked in $ROSEMOTION_ASSETS, next to the "
+    throw std::runtime_error("cannot find the asset " + file +
+                             " (looked in $ROSEMOTION_ASSETS, next to the "
                              "executable and in " ROSEMOTION_SOURCE_ASSETS ")");
 }
 
@@ -47,9 +48,12 @@ std::string find_asset(const std::string& file) {
 
 const char* to_string(ReferenceMode m) {
     switch (m) {
-        case ReferenceMode::FirstFrame: return "first-frame";
-        case ReferenceMode::AnyBodyHorizontal: return "anybody-horizontal";
-        case ReferenceMode::AnyBodyVertical: return "anybody-vertical";
+        case ReferenceMode::FirstFrame:
+            return "first-frame";
+        case ReferenceMode::AnyBodyHorizontal:
+            return "anybody-horizontal";
+        case ReferenceMode::AnyBodyVertical:
+            return "anybody-vertical";
     }
     return "?";
 }
@@ -128,10 +132,14 @@ std::array<Mat3, kHandNodes> reference_bases(const HandTrack& track, ReferenceMo
             a[n] = Mat3::identity();
             continue;
         }
-        if (s == -2) c = &c_elbow;
-        else if (s == -3) c = &c_hand;
-        else if (s / 4 == 0) c = &c_thumb;
-        else c = &c_finger;
+        if (s == -2)
+            c = &c_elbow;
+        else if (s == -3)
+            c = &c_hand;
+        else if (s / 4 == 0)
+            c = &c_thumb;
+        else
+            c = &c_finger;
         a[n] = *c * transpose(pose.axes0[n]);
     }
     return a;

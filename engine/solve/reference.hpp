@@ -17,7 +17,7 @@ std::optional<ReferenceMode> parse_reference_mode(const std::string& s);
 /// The AnyBody neutral pose ("Axes0" row-major and "r0"/"r" in metres), per
 /// node name, from assets/anybody_neutral_{horizontal,vertical}.json.
 struct NeutralPose {
-    std::array<Mat3, kHandNodes> axes0;   ///< identity for nodes not in the file
+    std::array<Mat3, kHandNodes> axes0;  ///< identity for nodes not in the file
     std::array<Vec3, kHandNodes> r0_m;
     std::array<bool, kHandNodes> present{};
 };

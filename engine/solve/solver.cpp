@@ -46,8 +46,7 @@ Vec3 cardan_xyz_from_r(const Mat3& R) {
     return r * kRadToDeg;
 }
 
-void solve_angles_reference(const HandTrack& track, const std::array<Mat3, kHandNodes>& A,
-                            std::vector<double>& out) {
+void solve_angles_reference(const HandTrack& track, const std::array<Mat3, kHandNodes>& A, std::vector<double>& out) {
     const auto& parents = hand_node_parents();
     out.assign(static_cast<std::size_t>(track.frames()) * kHandNodes * 3, 0.0);
     for (int f = 0; f < track.frames(); ++f) {
@@ -117,10 +116,11 @@ struct Block {
 // compiler vectorises it; the second solution is the first shifted by pi.
 // Always inlined into one wrapper per instruction set below, where it is
 // vectorised for that set.
-__attribute__((always_inline)) inline void cardan_kernel(
-    const double* __restrict r00, const double* __restrict r10, const double* __restrict r20,
-    const double* __restrict r21, const double* __restrict r22, const double* __restrict r01,
-    const double* __restrict r11, double* __restrict ox, double* __restrict oy, double* __restrict oz, int n) {
+__attribute__((always_inline)) inline void cardan_kernel(const double* __restrict r00, const double* __restrict r10,
+                                                         const double* __restrict r20, const double* __restrict r21,
+                                                         const double* __restrict r22, const double* __restrict r01,
+                                                         const double* __restrict r11, double* __restrict ox,
+                                                         double* __restrict oy, double* __restrict oz, int n) {
     for (int i = 0; i < n; ++i) {
         double cy = std::sqrt(r22[i] * r22[i] + r21[i] * r21[i]);
         bool regular = cy > kEps;
@@ -147,10 +147,10 @@ __attribute__((always_inline)) inline void cardan_kernel(
 // ifunc resolver runs during relocation, before ThreadSanitizer's runtime is
 // set up (the TSan build crashed before main); the choice is now made at the
 // first call, from __builtin_cpu_supports, with the same three kernels.
-#define ROSEMOTION_CARDAN_ARGS                                                                                      \
-    const double *__restrict r00, const double *__restrict r10, const double *__restrict r20,                      \
-        const double *__restrict r21, const double *__restrict r22, const double *__restrict r01,                  \
-        const double *__restrict r11, double *__restrict ox, double *__restrict oy, double *__restrict oz, int n
+#define ROSEMOTION_CARDAN_ARGS                                                                    \
+    const double* __restrict r00, const double* __restrict r10, const double* __restrict r20,     \
+        const double* __restrict r21, const double* __restrict r22, const double* __restrict r01, \
+        const double* __restrict r11, double* __restrict ox, double* __restrict oy, double* __restrict oz, int n
 __attribute__((target("avx512f"))) void cardan_avx512(ROSEMOTION_CARDAN_ARGS) {
     cardan_kernel(r00, r10, r20, r21, r22, r01, r11, ox, oy, oz, n);
 }
@@ -168,7 +168,7 @@ CardanFn pick_cardan() {
 }
 
 void cardan_block(ROSEMOTION_CARDAN_ARGS) {
-    static const CardanFn chosen = pick_cardan();   // thread-safe, once
+    static const CardanFn chosen = pick_cardan();  // thread-safe, once
     chosen(r00, r10, r20, r21, r22, r01, r11, ox, oy, oz, n);
 }
 #undef ROSEMOTION_CARDAN_ARGS
@@ -306,8 +306,7 @@ void solve_angles(const HandTrack& track, const std::array<Mat3, kHandNodes>& A,
     auto blocks = std::make_unique<Block[]>(two ? 2 : 1);
     auto mats = std::make_unique<MatBlock[]>(two ? 2 : 1);
     std::thread second;
-    if (two)
-        second = std::thread([&] { solve_angles_range(track, a, mid, frames, out.data(), blocks[1], mats[1]); });
+    if (two) second = std::thread([&] { solve_angles_range(track, a, mid, frames, out.data(), blocks[1], mats[1]); });
     solve_angles_range(track, a, 0, mid, out.data(), blocks[0], mats[0]);
     if (second.joinable()) second.join();
 }
@@ -367,7 +366,9 @@ namespace {
 std::array<int, kHandNodes> motion_joint_of_node(const SolveResult& result, const Motion& m) {
     std::array<int, kHandNodes> idx{};
     for (int n = 0, k = 0; n < kHandNodes; ++n, ++k) {
-        while (m.skeleton.joints[static_cast<std::size_t>(k)].name != result.skeleton.joints[static_cast<std::size_t>(n)].name) ++k;
+        while (m.skeleton.joints[static_cast<std::size_t>(k)].name !=
+               result.skeleton.joints[static_cast<std::size_t>(n)].name)
+            ++k;
         idx[n] = k;
     }
     return idx;

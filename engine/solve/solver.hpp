@@ -4,8 +4,8 @@
 
 #include "model/hand.hpp"
 #include "model/hand_skeleton.hpp"
-#include "solve/reference.hpp"
 #include "model/motion.hpp"
+#include "solve/reference.hpp"
 #include "solve/track_cache.hpp"
 
 #include <array>
@@ -19,9 +19,9 @@ namespace rosemotion {
 struct SolveOptions {
     ReferenceMode reference = ReferenceMode::FirstFrame;
     HandType hand = HandType::Right;
-    double fps = 0;              ///< frame-rate throttle (docs/angles.md 5.2); 0: every frame
-    int range_first = 0;         ///< 1-based, inclusive, over accepted frames; 0: from the start
-    int range_last = 0;          ///< 0: to the end
+    double fps = 0;       ///< frame-rate throttle (docs/angles.md 5.2); 0: every frame
+    int range_first = 0;  ///< 1-based, inclusive, over accepted frames; 0: from the start
+    int range_last = 0;   ///< 0: to the end
     /// Positions in the list of source frames that are solved (an edit's
     /// in/out; 0-based, inclusive; list_out < 0: to the end). Frames before
     /// list_in still count for the frame-rate throttle and for the first
@@ -46,10 +46,10 @@ HandTrack select_track(const TrackCache& cache, std::span<const int> source_fram
 
 struct SolveResult {
     HandTrack track;
-    Skeleton skeleton;                    ///< 27 nodes, rest offsets in mm
-    std::vector<double> angles_deg;       ///< frames x 27 x 3 (X, Y, Z rotation)
-    std::vector<double> times_s;          ///< from the first accepted frame
-    double fps = 0;                       ///< frame rate of the result
+    Skeleton skeleton;               ///< 27 nodes, rest offsets in mm
+    std::vector<double> angles_deg;  ///< frames x 27 x 3 (X, Y, Z rotation)
+    std::vector<double> times_s;     ///< from the first accepted frame
+    double fps = 0;                  ///< frame rate of the result
     int frames() const { return static_cast<int>(times_s.size()); }
     const double* angles(int f, int node) const { return angles_deg.data() + (f * kHandNodes + node) * 3; }
 };

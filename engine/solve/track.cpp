@@ -27,7 +27,7 @@ HandTrack select_track(const TrackCache& cache, std::span<const int> source_fram
     for (int i = 0; i < end; ++i) {
         const int f = source_frames[static_cast<std::size_t>(i)];
         const int row = cache.row_of(side, f);
-        if (row < 0) continue;  // 5.1: no hand of the chosen side with fingers
+        if (row < 0) continue;                                  // 5.1: no hand of the chosen side with fingers
         if (!throttle.accept(cache.timestamp_us(f))) continue;  // 5.2
         if (anchor < 0) anchor = row;
         if (i < options.list_in) continue;

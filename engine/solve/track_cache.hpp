@@ -77,8 +77,12 @@ public:
         const auto& r = sides_[index(side)].row_of_frame;
         return static_cast<std::size_t>(source_frame) < r.size() ? r[static_cast<std::size_t>(source_frame)] : -1;
     }
-    int source_frame(HandType side, int row) const { return sides_[index(side)].source_frame[static_cast<std::size_t>(row)]; }
-    bool has_arm(HandType side, int row) const { return sides_[index(side)].has_arm[static_cast<std::size_t>(row)] != 0; }
+    int source_frame(HandType side, int row) const {
+        return sides_[index(side)].source_frame[static_cast<std::size_t>(row)];
+    }
+    bool has_arm(HandType side, int row) const {
+        return sides_[index(side)].has_arm[static_cast<std::size_t>(row)] != 0;
+    }
     /// The 27 bases / positions of a row (mirrored for Left; the elbow of an
     /// arm-less row is its own estimate, see the file comment).
     const Mat3* bases(HandType side, int row) const {
@@ -96,11 +100,11 @@ private:
     struct Side {
         template <class T>
         using Array = std::vector<T, HugePageAllocator<T>>;
-        Array<int> row_of_frame;     // per source frame
-        Array<int> source_frame;     // per row
-        Array<std::uint8_t> has_arm; // per row
-        Array<Mat3> bases;           // rows x 27
-        Array<Vec3> positions;       // rows x 27
+        Array<int> row_of_frame;      // per source frame
+        Array<int> source_frame;      // per row
+        Array<std::uint8_t> has_arm;  // per row
+        Array<Mat3> bases;            // rows x 27
+        Array<Vec3> positions;        // rows x 27
     };
     static std::size_t index(HandType side) { return side == HandType::Right ? 1 : 0; }
     void add_row(HandType side, const Hand& hand);
@@ -124,7 +128,7 @@ struct HandTrackRows {
     /// first-frame reference, the rest offsets and the arm estimate come
     /// from it; it may precede rows.front() (a --range, an in/out).
     int anchor_row = -1;
-    Vec3 held_elbow;   ///< docs/skeleton.md 6.1: the elbow of every arm-less row (anchor without arm)
+    Vec3 held_elbow;  ///< docs/skeleton.md 6.1: the elbow of every arm-less row (anchor without arm)
     /// When the anchor has arm data: per accepted frame, the row of the last
     /// frame with arm data at or before it (the anchor for the first ones);
     /// an arm-less frame keeps that frame's forearm vector from its own
@@ -158,8 +162,8 @@ public:
 /// right-hand convention after mirroring), ready for the angle math.
 struct HandTrack {
     HandType side = HandType::Right;
-    std::vector<std::int64_t> timestamps_us;     ///< per accepted frame
-    std::vector<int> source_frames;              ///< source frame index (Take::frames / FrameStore)
+    std::vector<std::int64_t> timestamps_us;  ///< per accepted frame
+    std::vector<int> source_frames;           ///< source frame index (Take::frames / FrameStore)
     TrackBases bases;
     TrackPositions positions;  ///< world position of each node's joint, mm
     bool arm_estimated = false;

@@ -6,9 +6,9 @@
 // from operator new. Memory is returned to the system on deallocate.
 #pragma once
 
+#include <sys/mman.h>
 #include <cstddef>
 #include <new>
-#include <sys/mman.h>
 
 namespace rosemotion {
 
@@ -33,11 +33,15 @@ struct HugePageAllocator {
     }
     void deallocate(T* p, std::size_t n) noexcept {
         const std::size_t bytes = n * sizeof(T);
-        if (bytes < kDirect) ::operator delete(p);
-        else ::munmap(p, round_up(bytes));
+        if (bytes < kDirect)
+            ::operator delete(p);
+        else
+            ::munmap(p, round_up(bytes));
     }
     template <class U>
-    bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+    bool operator==(const HugePageAllocator<U>&) const noexcept {
+        return true;
+    }
 
 private:
     static std::size_t round_up(std::size_t b) { return (b + kHuge - 1) / kHuge * kHuge; }

@@ -2,22 +2,22 @@
 
 #include "util/error.hpp"
 
-#include <atomic>
-#include <cerrno>
-#include <csignal>
 #include <dirent.h>
-#include <memory>
-#include <mutex>
-#include <set>
-#include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <fcntl.h>
-#include <filesystem>
-#include <stdexcept>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
 
 namespace rosemotion {
 
@@ -192,10 +192,10 @@ public:
         if (!temp_.empty()) return temp_;
         const std::string proc = "/proc/self/fd/" + std::to_string(fd_);
         for (int attempt = 0; attempt < 100; ++attempt) {
-            std::string t = (std::filesystem::path(dir_of(target_)) /
-                             ("." + name_of(target_) + ".tmp-" + std::to_string(::getpid()) + "-" +
-                              std::to_string(temp_counter++)))
-                                .string();
+            std::string t =
+                (std::filesystem::path(dir_of(target_)) /
+                 ("." + name_of(target_) + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(temp_counter++)))
+                    .string();
             if (::linkat(AT_FDCWD, proc.c_str(), AT_FDCWD, t.c_str(), AT_SYMLINK_FOLLOW) == 0) {
                 temp_ = t;
                 return temp_;
@@ -227,8 +227,7 @@ public:
     void rename_into_place() {
         name_it();
         close_fd();
-        if (::rename(temp_.c_str(), target_.c_str()) != 0)
-            fail("cannot rename the temporary file into place");
+        if (::rename(temp_.c_str(), target_.c_str()) != 0) fail("cannot rename the temporary file into place");
         temp_.clear();
     }
 
@@ -249,7 +248,7 @@ private:
     }
 
     std::string target_;
-    std::string temp_;   // the named temporary, when there is one
+    std::string temp_;  // the named temporary, when there is one
     int fd_ = -1;
 };
 
@@ -271,7 +270,7 @@ int remove_stale_temporaries(const std::string& dir) {
         std::string entry = e->d_name;
         long pid = writer_pid(entry);
         if (pid <= 0 || pid == ::getpid()) continue;
-        if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;   // still running (or not ours to ask)
+        if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running (or not ours to ask)
         if (::unlinkat(::dirfd(d), entry.c_str(), 0) == 0) ++removed;
     }
     ::closedir(d);

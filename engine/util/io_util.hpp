@@ -43,8 +43,9 @@ void write_file_atomic(const std::string& path, const std::function<void(std::st
 /// so the content is never held whole. Atomic like the above: nothing is at
 /// `path` until produce has returned and the content is flushed; an
 /// exception from produce leaves the destination untouched.
-void write_file_atomic_streamed(const std::string& path,
-                                const std::function<void(std::string& buffer, const std::function<void()>& flush)>& produce);
+void write_file_atomic_streamed(
+    const std::string& path,
+    const std::function<void(std::string& buffer, const std::function<void()>& flush)>& produce);
 
 /// One file of a set written together.
 struct FileContent {
@@ -81,7 +82,7 @@ public:
     void keep() { created_.clear(); }
 
 private:
-    std::vector<std::string> created_;   // outermost first
+    std::vector<std::string> created_;  // outermost first
 };
 
 /// Files an output creates one by one (a frame series): remembers each

@@ -2,23 +2,23 @@
 // own, a reader thread per child, no signal handlers.
 #include "util/process.hpp"
 
-#include <algorithm>
 #include <spawn.h>
-#include <stdexcept>
 #include <time.h>
+#include <algorithm>
+#include <stdexcept>
 
 #include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <pthread.h>
 #include <unistd.h>
 
 namespace rosemotion {
@@ -117,8 +117,9 @@ bool Process::start(ProcessOptions o) {
     if (options_.argv.empty() || options_.argv[0].empty()) return fail("no program given");
     std::string program = find_in_path(options_.argv[0]);
     if (program.empty())
-        return fail(options_.argv[0] + ": " +
-                    (options_.argv[0].find('/') != std::string::npos ? "no such executable file" : "not found in PATH"));
+        return fail(
+            options_.argv[0] + ": " +
+            (options_.argv[0].find('/') != std::string::npos ? "no such executable file" : "not found in PATH"));
     if (program[0] != '/') {
         // The child changes folder before exec: a relative program path must not depend on it.
         char cwd[4096];
@@ -266,13 +267,14 @@ void Process::reader_main() {
             for (;;) {
                 const ssize_t got = ::read(fd, buf, sizeof buf);
                 if (got > 0) {
-                    deliver(s, buf, static_cast<std::size_t>(got), s == OutputStream::Stdout ? partial_out : partial_err, t);
+                    deliver(s, buf, static_cast<std::size_t>(got),
+                            s == OutputStream::Stdout ? partial_out : partial_err, t);
                     if (static_cast<std::size_t>(got) < sizeof buf) break;
                     continue;
                 }
                 if (got < 0 && errno == EINTR) continue;
                 if (got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
-                ::close(fd);   // end of file (or a read error)
+                ::close(fd);  // end of file (or a read error)
                 fd = -1;
                 break;
             }
@@ -280,7 +282,8 @@ void Process::reader_main() {
         const std::int64_t now = now_ns();
         if (!exited) {
             siginfo_t info{};
-            if (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) {
+            if (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+                info.si_pid == pid) {
                 exited = true;
                 exited_at = now;
             }
@@ -289,8 +292,10 @@ void Process::reader_main() {
             const bool cancel = cancel_requested_.load(std::memory_order_acquire);
             const bool late = limit_ns > 0 && now - start_ns_ >= limit_ns;
             if (!term_sent && (cancel || late)) {
-                if (late && !cancel) result_.timed_out = true;
-                else result_.cancelled = true;
+                if (late && !cancel)
+                    result_.timed_out = true;
+                else
+                    result_.cancelled = true;
                 ::kill(-pid, SIGTERM);
                 term_sent = true;
                 term_at = now;
@@ -301,7 +306,7 @@ void Process::reader_main() {
                 result_.killed = true;
             }
         } else if (now - exited_at >= drain_ns) {
-            break;   // the child is gone but a grandchild holds the pipes: stop reading (it is killed below)
+            break;  // the child is gone but a grandchild holds the pipes: stop reading (it is killed below)
         }
     }
     for (int* fd : {&out_fd_, &err_fd_})
@@ -313,8 +318,7 @@ void Process::reader_main() {
     // its process group goes with it.
     if (options_.kill_group_after_exit) ::kill(-pid, SIGKILL);
     int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     const double t = static_cast<double>(now_ns() - start_ns_) * 1e-9;
     if (!partial_out.empty()) emit_line(OutputStream::Stdout, std::move(partial_out), t);
     if (!partial_err.empty()) emit_line(OutputStream::Stderr, std::move(partial_err), t);
@@ -336,7 +340,7 @@ ChildResult run_child(const ChildOptions& o) {
     po.timeout_s = o.timeout_s;
     po.merge_stderr = true;
     if (o.on_output) po.on_output = [&o](OutputStream, std::string_view piece) { o.on_output(piece); };
-    po.on_line = [](const OutputLine&) {};   // the pieces are what the caller wants
+    po.on_line = [](const OutputLine&) {};  // the pieces are what the caller wants
     Process p;
     if (!p.start(std::move(po))) return p.result();
     while (!p.wait_for(0.05))

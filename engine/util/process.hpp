@@ -39,21 +39,21 @@ enum class OutputStream { Stdout, Stderr };
 struct OutputLine {
     OutputStream stream = OutputStream::Stdout;
     std::string text;
-    double t_s = 0;        ///< seconds since the start when it was read
+    double t_s = 0;  ///< seconds since the start when it was read
 };
 
 struct ProcessResult {
-    bool started = false;       ///< false: the program could not be executed (start_error says why)
+    bool started = false;  ///< false: the program could not be executed (start_error says why)
     std::string start_error;
-    bool timed_out = false;     ///< it was stopped at the time limit
-    bool cancelled = false;     ///< cancel() stopped it
-    bool killed = false;        ///< SIGKILL was needed (it outlived the grace period after SIGTERM)
-    int exit_code = -1;         ///< its exit status (0..255), when it exited
-    int signal = 0;             ///< the signal that ended it, when one did
-    double seconds = 0;         ///< wall time from start to its end
+    bool timed_out = false;  ///< it was stopped at the time limit
+    bool cancelled = false;  ///< cancel() stopped it
+    bool killed = false;     ///< SIGKILL was needed (it outlived the grace period after SIGTERM)
+    int exit_code = -1;      ///< its exit status (0..255), when it exited
+    int signal = 0;          ///< the signal that ended it, when one did
+    double seconds = 0;      ///< wall time from start to its end
     long pid = 0;
-    std::int64_t lines = 0;     ///< lines delivered (both streams)
-    std::int64_t bytes = 0;     ///< output bytes read (both streams)
+    std::int64_t lines = 0;  ///< lines delivered (both streams)
+    std::int64_t bytes = 0;  ///< output bytes read (both streams)
 };
 
 struct ProcessOptions {
@@ -119,18 +119,18 @@ private:
     std::thread reader_;
     std::atomic<bool> cancel_requested_{false};
     mutable std::mutex mutex_;
-    std::mutex join_mutex_;          // wait() from several threads joins once
+    std::mutex join_mutex_;  // wait() from several threads joins once
     std::condition_variable done_cv_;
-    bool done_ = false;              // under mutex_
-    std::vector<OutputLine> queued_; // under mutex_
-    ProcessResult result_;           // written by the reader thread before done_; read after
+    bool done_ = false;               // under mutex_
+    std::vector<OutputLine> queued_;  // under mutex_
+    ProcessResult result_;            // written by the reader thread before done_; read after
 };
 
 /// Options of the blocking run_child().
 struct ChildOptions {
-    std::vector<std::string> argv;   ///< argv[0] is the program (a path, or a name looked up in PATH)
-    std::string cwd;                 ///< working folder; empty = ours
-    double timeout_s = 0;            ///< 0 = no limit; otherwise SIGTERM at the limit, SIGKILL 2 s later
+    std::vector<std::string> argv;  ///< argv[0] is the program (a path, or a name looked up in PATH)
+    std::string cwd;                ///< working folder; empty = ours
+    double timeout_s = 0;           ///< 0 = no limit; otherwise SIGTERM at the limit, SIGKILL 2 s later
     /// Called with each piece of output (stdout and stderr together, in the
     /// order written) as it is read (not split at lines), on the reader thread.
     std::function<void(std::string_view)> on_output;

@@ -11,7 +11,7 @@ std::size_t json_nesting_beyond(std::string_view json, int max_depth) {
         const char c = json[i];
         if (in_string) {
             if (c == '\\')
-                ++i;   // the escaped character cannot end the string
+                ++i;  // the escaped character cannot end the string
             else if (c == '"')
                 in_string = false;
             continue;

@@ -17,8 +17,8 @@
 #include "formats/take/take_file.hpp"
 #include "util/error.hpp"
 
-#include <nlohmann/json.hpp>
 #include <zlib.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <cstring>
@@ -88,7 +88,8 @@ inline std::string repair_take_checksums(std::string b) {
     };
     auto store32 = [&](std::size_t at, std::uint32_t v) { std::memcpy(b.data() + at, &v, 4); };
     auto crc = [&](std::size_t at, std::size_t n, uLong init = 0) {
-        return static_cast<std::uint32_t>(crc32(init, reinterpret_cast<const Bytef*>(b.data() + at), static_cast<uInt>(n)));
+        return static_cast<std::uint32_t>(
+            crc32(init, reinterpret_cast<const Bytef*>(b.data() + at), static_cast<uInt>(n)));
     };
     if (b.size() < 64) return b;
     const std::uint32_t meta = load32(20);

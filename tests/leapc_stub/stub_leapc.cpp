@@ -41,7 +41,7 @@ namespace {
 struct Conn {
     std::vector<Frame> frames;
     std::size_t next = 0;
-    int phase = 0;           // 0 send Connection, 1 send Device, 2 stream
+    int phase = 0;  // 0 send Connection, 1 send Device, 2 stream
     bool background = false;
     std::size_t restart_after = 0;
     bool restarted = false;
@@ -121,7 +121,8 @@ STUB_EXPORT L::eLeapRS LeapCreateConnection(const L::ConnectionConfig*, L::Conne
             return 0xE2010000;  // UnknownError
         }
     }
-    if (const char* n = std::getenv("ROSEMOTION_LEAPC_STUB_RESTART_AFTER")) c->restart_after = std::strtoul(n, nullptr, 10);
+    if (const char* n = std::getenv("ROSEMOTION_LEAPC_STUB_RESTART_AFTER"))
+        c->restart_after = std::strtoul(n, nullptr, 10);
     if (const char* n = std::getenv("ROSEMOTION_LEAPC_STUB_NO_SERVICE")) c->no_service = std::string(n) == "1";
     *out = c;
     return L::kSuccess;

@@ -18,9 +18,9 @@
 //   the inverse dynamics, $FAKE_ANYBODYCON_EXIT=N exits with N,
 //   $FAKE_ANYBODYCON_CRASH=1 aborts (SIGABRT) in the first operation, after
 //   printing its start (AnyBodyCon crashing mid-run).
+#include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
-#include "formats/anyscript/anyscript_cut.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -79,9 +79,12 @@ int main(int argc, char** argv) {
     bool ni = false;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
-        if ((a == "-m" || a == "/m") && i + 1 < argc) macro_arg = argv[++i];
-        else if (a == "/ni" || a == "-ni") ni = true;
-        else if ((a == "/deb" || a == "-deb") && i + 1 < argc) ++i;
+        if ((a == "-m" || a == "/m") && i + 1 < argc)
+            macro_arg = argv[++i];
+        else if (a == "/ni" || a == "-ni")
+            ni = true;
+        else if ((a == "/deb" || a == "-deb") && i + 1 < argc)
+            ++i;
     }
     say("AnyBody Console Application");
     say("AnyBodyCon.exe version : 8. 2. 0. 13700 (64-bit version) [rosemotion test stand-in]");
@@ -133,11 +136,13 @@ int main(int argc, char** argv) {
                 say("Model loading skipped");
                 continue;
             }
-            for (const char* step : {"Scanning...", "Parsing...", "Constructing model tree...", "Linking identifiers...",
-                                     "Evaluating constants...", "Configuring model...", "Evaluating model..."})
+            for (const char* step :
+                 {"Scanning...", "Parsing...", "Constructing model tree...", "Linking identifiers...",
+                  "Evaluating constants...", "Configuring model...", "Evaluating model..."})
                 say(std::string("## ") + step);
             // nStep of the study: comments and strings do not count.
-            std::string text = std::regex_replace(slurp(main_file), std::regex(R"(//[^\n]*|/\*[\s\S]*?\*/|"[^"\n]*")"), " ");
+            std::string text =
+                std::regex_replace(slurp(main_file), std::regex(R"(//[^\n]*|/\*[\s\S]*?\*/|"[^"\n]*")"), " ");
             std::smatch m;
             if (std::regex_search(text, m, std::regex(R"(\bnStep\s*=\s*(?:DesignVar\s*\(\s*)?(\d+))")))
                 nstep = std::stol(m[1]);
@@ -209,8 +214,10 @@ int main(int argc, char** argv) {
                 fs::path dst(arg);
                 std::error_code ec;
                 fs::copy_file(src, dst, fs::copy_options::overwrite_existing, ec);
-                if (ec) say("ERROR : Save data : cannot write " + arg + " : " + ec.message());
-                else say("Saving output to " + arg);
+                if (ec)
+                    say("ERROR : Save data : cannot write " + arg + " : " + ec.message());
+                else
+                    say("Saving output to " + arg);
             } else {
                 say("ERROR : " + object + " : unknown class operation");
             }

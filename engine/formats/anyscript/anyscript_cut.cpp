@@ -25,7 +25,8 @@ CutResult cut_interpolation_dir(const std::string& dir, int first, int last) {
     for (auto& e : fs::directory_iterator(dir, ec)) {
         std::string n = e.path().filename().string();
         std::string lower = n;
-        std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+        std::transform(lower.begin(), lower.end(), lower.begin(),
+                       [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
         if (n.empty() || n[0] == '.' || lower.size() < 5 || lower.compare(lower.size() - 4, 4, ".any") != 0) continue;
         if (!e.is_regular_file(ec)) continue;
         paths.push_back(e.path().string());
@@ -37,20 +38,22 @@ CutResult cut_interpolation_dir(const std::string& dir, int first, int last) {
         AnyScriptModel m = read_anyscript(p);
         for (auto& i : m.items)
             if (i.kind == AnyItem::Kind::Statement && i.type == "AnyVector" && !i.is_vector())
-                throw InputError(p, "AnyVector " + i.name + " is not a list of numbers; cannot cut it", i.line, i.column);
+                throw InputError(p, "AnyVector " + i.name + " is not a list of numbers; cannot cut it", i.line,
+                                 i.column);
         if (!m.vectors().empty()) models.push_back(std::move(m));
     }
     if (models.empty())
-        throw InputError(dir, "no interpolation files here: no *.any file holds an AnyVector (expected Finger1.any .. "
-                              "TimeSeries.any as written by rosemotion convert --to anybody)");
+        throw InputError(dir,
+                         "no interpolation files here: no *.any file holds an AnyVector (expected Finger1.any .. "
+                         "TimeSeries.any as written by rosemotion convert --to anybody)");
     const AnyItem* ts = nullptr;
     const AnyScriptModel* ts_model = nullptr;
     for (auto& m : models)
         for (auto* v : m.vectors())
             if (v->name == "TimeSerie") {
                 if (ts)
-                    throw InputError(m.file, "a second TimeSerie vector (the first is in " + ts_model->file + ")", v->line,
-                                     v->column);
+                    throw InputError(m.file, "a second TimeSerie vector (the first is in " + ts_model->file + ")",
+                                     v->line, v->column);
                 ts = v;
                 ts_model = &m;
             }
@@ -61,8 +64,8 @@ CutResult cut_interpolation_dir(const std::string& dir, int first, int last) {
             if (static_cast<int>(v->value.numbers.size()) != n)
                 throw InputError(m.file,
                                  "AnyVector " + v->name + " has " + std::to_string(v->value.numbers.size()) +
-                                     " values but TimeSerie (" + ts_model->file + ":" + std::to_string(ts->line) + ") has " +
-                                     std::to_string(n) + ": every vector needs one value per frame",
+                                     " values but TimeSerie (" + ts_model->file + ":" + std::to_string(ts->line) +
+                                     ") has " + std::to_string(n) + ": every vector needs one value per frame",
                                  v->line, v->column);
     const int a = first <= 0 ? 1 : first, b = last <= 0 ? n : last;
     const std::string range = (first > 0 ? std::to_string(first) : "") + ":" + (last > 0 ? std::to_string(last) : "");
@@ -70,7 +73,8 @@ CutResult cut_interpolation_dir(const std::string& dir, int first, int last) {
         throw InputError(dir, "range " + range + " is outside the data: the files hold " + std::to_string(n) +
                                   " frames (1.." + std::to_string(n) + ")");
     if (b - a + 1 < 2)
-        throw InputError(dir, "range " + range + " keeps one frame; a cut must keep at least 2 (TimeSerie runs from 0 to 1)");
+        throw InputError(
+            dir, "range " + range + " keeps one frame; a cut must keep at least 2 (TimeSerie runs from 0 to 1)");
     CutResult res;
     res.frames_before = n;
     res.frames_after = b - a + 1;

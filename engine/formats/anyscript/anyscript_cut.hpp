@@ -9,9 +9,9 @@ namespace rosemotion {
 // ---- cutting -----------------------------------------------------------------
 
 struct CutResult {
-    int frames_before = 0;   ///< length of every vector before the cut
+    int frames_before = 0;  ///< length of every vector before the cut
     int frames_after = 0;
-    std::vector<std::string> files;   ///< the files rewritten
+    std::vector<std::string> files;  ///< the files rewritten
     int time_decimals = 5;
 };
 

@@ -2,8 +2,8 @@
 // and a statement parser that keeps every item verbatim), the formatter of
 // a model, and the frame cut of a folder of interpolation files.
 #include "formats/anyscript/anyscript_reader.hpp"
-#include "formats/anyscript/anyscript_writer.hpp"
 #include "formats/anyscript/anyscript_cut.hpp"
+#include "formats/anyscript/anyscript_writer.hpp"
 
 #include "util/error.hpp"
 #include "util/io_util.hpp"
@@ -24,7 +24,7 @@ enum class Tok { Ident, Number, String, Punct };
 
 struct Token {
     Tok kind;
-    std::size_t begin, end;   // byte offsets into the text
+    std::size_t begin, end;  // byte offsets into the text
     std::string_view text;
     bool is(std::string_view p) const { return kind == Tok::Punct && text == p; }
 };
@@ -32,7 +32,7 @@ struct Token {
 // Types whose value is data (a number, a vector, a matrix): their statements
 // are checked strictly (no ';' inside brackets, no juxtaposed operands).
 bool is_data_type(std::string_view t) {
-    static const char* const kTypes[] = {"AnyVar", "AnyVector", "AnyMatrix", "AnyVec3", "AnyMat33", "AnyFloat",
+    static const char* const kTypes[] = {"AnyVar", "AnyVector", "AnyMatrix",   "AnyVec3",     "AnyMat33", "AnyFloat",
                                          "AnyInt", "AnyIntVar", "AnyIntArray", "AnyFloatVar", "AnyString"};
     for (auto* k : kTypes)
         if (t == k) return true;
@@ -143,8 +143,8 @@ private:
         if (ident_start(c)) {
             while (e < s_.size() && ident_char(s_[e])) ++e;
             kind = Tok::Ident;
-        } else if (digit(c) || (c == '.' && pos + 1 < s_.size() && digit(s_[pos + 1]) &&
-                                (pos == 0 || !ident_char(s_[pos - 1])))) {
+        } else if (digit(c) ||
+                   (c == '.' && pos + 1 < s_.size() && digit(s_[pos + 1]) && (pos == 0 || !ident_char(s_[pos - 1])))) {
             while (e < s_.size() && digit(s_[e])) ++e;
             if (e < s_.size() && s_[e] == '.') {
                 ++e;
@@ -210,7 +210,10 @@ private:
             }
             if (pos >= s_.size()) {
                 if (!stack.empty())
-                    fail(stack.back().pos, std::string("expected '") + (stack.back().c == '{' ? '}' : stack.back().c == '(' ? ')' : ']') +
+                    fail(stack.back().pos, std::string("expected '") +
+                                               (stack.back().c == '{'   ? '}'
+                                                : stack.back().c == '(' ? ')'
+                                                                        : ']') +
                                                "' to close this '" + stack.back().c + "' before the end of the file");
                 fail(toks.back().end, "expected ';' after this statement, found the end of the file");
             }
@@ -222,8 +225,9 @@ private:
                 // the work of the value checks and any nested reading.
                 constexpr std::size_t kMaxDepth = 64;
                 if (stack.size() >= kMaxDepth)
-                    fail(t.begin, "expected at most " + std::to_string(kMaxDepth) + " nested brackets in a statement, found " +
-                                      quote(t.text) + " at level " + std::to_string(stack.size() + 1));
+                    fail(t.begin, "expected at most " + std::to_string(kMaxDepth) +
+                                      " nested brackets in a statement, found " + quote(t.text) + " at level " +
+                                      std::to_string(stack.size() + 1));
                 stack.push_back({t.text[0], t.begin});
             } else if (t.is("}") || t.is(")") || t.is("]")) {
                 char want = t.is("}") ? '{' : t.is(")") ? '(' : '[';
@@ -233,7 +237,10 @@ private:
                 }
                 if (stack.back().c != want) {
                     auto l = where(stack.back().pos);
-                    fail(t.begin, std::string("expected '") + (stack.back().c == '{' ? '}' : stack.back().c == '(' ? ')' : ']') +
+                    fail(t.begin, std::string("expected '") +
+                                      (stack.back().c == '{'   ? '}'
+                                       : stack.back().c == '(' ? ')'
+                                                               : ']') +
                                       "' to close the '" + stack.back().c + "' at line " + std::to_string(l.line) +
                                       ", column " + std::to_string(l.column) + ", found " + quote(t.text));
                 }
@@ -246,7 +253,10 @@ private:
                 }
                 if (strict || stack.back().c != '{') {
                     auto l = where(stack.back().pos);
-                    fail(t.begin, std::string("expected '") + (stack.back().c == '{' ? '}' : stack.back().c == '(' ? ')' : ']') +
+                    fail(t.begin, std::string("expected '") +
+                                      (stack.back().c == '{'   ? '}'
+                                       : stack.back().c == '(' ? ')'
+                                                               : ']') +
                                       "' to close the '" + stack.back().c + "' at line " + std::to_string(l.line) +
                                       ", column " + std::to_string(l.column) + ", found ';'");
                 }
@@ -335,18 +345,24 @@ private:
                 while (!c.at("}")) {
                     if (!signed_number(c, x, sp)) return false;
                     row.push_back(x);
-                    if (c.at(",")) ++c.i;
-                    else if (!c.at("}")) return false;
+                    if (c.at(","))
+                        ++c.i;
+                    else if (!c.at("}"))
+                        return false;
                 }
                 ++c.i;
-                if (out.rows.empty()) first_len = row.size();
+                if (out.rows.empty())
+                    first_len = row.size();
                 else if (row.size() != first_len)
-                    fail(row_pos, "expected " + std::to_string(first_len) + " values in this row (as in the first row), found " +
-                                      std::to_string(row.size()));
+                    fail(row_pos, "expected " + std::to_string(first_len) +
+                                      " values in this row (as in the first row), found " + std::to_string(row.size()));
                 out.rows.push_back(std::move(row));
-                if (c.at(",")) ++c.i;
-                else if (c.at("}")) break;
-                else return false;
+                if (c.at(","))
+                    ++c.i;
+                else if (c.at("}"))
+                    break;
+                else
+                    return false;
             }
             ++c.i;
         } else if (!c.done() && c.t[c.i].kind == Tok::Ident) {
@@ -355,9 +371,12 @@ private:
                 std::string n;
                 if (!dotted_name(c, n)) return false;
                 out.refs.push_back(n);
-                if (c.at(",")) ++c.i;
-                else if (c.at("}")) break;
-                else return false;
+                if (c.at(","))
+                    ++c.i;
+                else if (c.at("}"))
+                    break;
+                else
+                    return false;
             }
             ++c.i;
         } else {
@@ -366,9 +385,12 @@ private:
                 if (!signed_number(c, x, sp)) return false;
                 out.numbers.push_back(x);
                 out.spelling.push_back(sp);
-                if (c.at(",")) ++c.i;
-                else if (c.at("}")) break;
-                else return false;
+                if (c.at(","))
+                    ++c.i;
+                else if (c.at("}"))
+                    break;
+                else
+                    return false;
             }
             ++c.i;
         }
@@ -391,15 +413,20 @@ private:
             if (i > b && (strict || stack.empty()) && operand_end(t[i - 1]) && operand_start(k)) {
                 bool call = t[i - 1].kind == Tok::Ident && k.is("(");
                 if (!call) {
-                    if (stack.empty()) fail(t[i - 1].end, "expected ';' after the value of " + name + ", found " + describe(k));
+                    if (stack.empty())
+                        fail(t[i - 1].end, "expected ';' after the value of " + name + ", found " + describe(k));
                     char o = stack.back();
-                    fail(k.begin, std::string("expected ',' or '") + (o == '{' ? '}' : o == '(' ? ')' : ']') +
+                    fail(k.begin, std::string("expected ',' or '") +
+                                      (o == '{'   ? '}'
+                                       : o == '(' ? ')'
+                                                  : ']') +
                                       "' before " + describe(k));
                 }
             }
             if (k.is(",") || k.is("}") || k.is(")") || k.is("]")) {
                 bool empty_close = i > b && ((k.is("}") && t[i - 1].is("{")) || (k.is(")") && t[i - 1].is("(")));
-                if (!empty_close && (i == b || t[i - 1].is(",") || t[i - 1].is("{") || t[i - 1].is("(") || t[i - 1].is("[")))
+                if (!empty_close &&
+                    (i == b || t[i - 1].is(",") || t[i - 1].is("{") || t[i - 1].is("(") || t[i - 1].is("[")))
                     fail(k.begin, "expected a value before " + quote(k.text));
             }
             if (k.is("{") || k.is("(") || k.is("[")) stack.push_back(k.text[0]);
@@ -424,7 +451,8 @@ private:
             c.i = 1;
         }
         std::size_t name_at = c.i;
-        if (type.empty() && strict) fail(t[1].begin, "expected a name after " + std::string(t[0].text) + ", found " + describe(t[1]));
+        if (type.empty() && strict)
+            fail(t[1].begin, "expected a name after " + std::string(t[0].text) + ", found " + describe(t[1]));
         bool named = dotted_name(c, name);
         if (!named || !(c.at("=") || c.at("?\?="))) {
             if (strict) {
@@ -498,8 +526,10 @@ std::string format_vector_statement(const std::string& type, const std::string& 
     if (spellings.empty()) return s + "};";
     constexpr std::size_t kPerLine = 10;
     for (std::size_t i = 0; i < spellings.size(); ++i) {
-        if (i % kPerLine == 0) s += "\n  ";
-        else s += ' ';
+        if (i % kPerLine == 0)
+            s += "\n  ";
+        else
+            s += ' ';
         s += spellings[i];
         if (i + 1 < spellings.size()) s += ',';
     }

@@ -23,11 +23,11 @@ struct AnyValue {
     };
     Kind kind = Kind::Raw;
     std::vector<double> numbers;
-    std::vector<std::string> spelling;          ///< Vector, Number, DesignVar: the source text of each number
+    std::vector<std::string> spelling;  ///< Vector, Number, DesignVar: the source text of each number
     std::vector<std::vector<double>> rows;
     std::vector<std::string> refs;
-    bool transposed = false;                    ///< a `'` after the braces
-    std::string raw;                            ///< Raw: the value text between the operator and ';'
+    bool transposed = false;  ///< a `'` after the braces
+    std::string raw;          ///< Raw: the value text between the operator and ';'
 };
 
 /// One item of a file, in file order.
@@ -38,17 +38,17 @@ struct AnyItem {
         Statement,     ///< `[Type] Name = value;` or any other `...;`
     };
     Kind kind = Kind::Statement;
-    std::string leading;   ///< white space before the item, verbatim (the first item's also holds a UTF-8 BOM)
-    std::string text;      ///< the item's source text, verbatim (a statement up to and with its ';')
-    std::int64_t line = 0, column = 0;   ///< 1-based position of the item's first character
+    std::string leading;  ///< white space before the item, verbatim (the first item's also holds a UTF-8 BOM)
+    std::string text;     ///< the item's source text, verbatim (a statement up to and with its ';')
+    std::int64_t line = 0, column = 0;  ///< 1-based position of the item's first character
     // Statements of the form `[Type] Name op value;` (otherwise name is empty
     // and value is Raw with the whole statement):
-    std::string type;      ///< "AnyVector", "AnyMatrix", "AnyVar", ... or "" for an assignment
-    std::string name;      ///< possibly dotted, e.g. Main.Study.nStep
-    std::string op;        ///< "=" or "??="
+    std::string type;  ///< "AnyVector", "AnyMatrix", "AnyVar", ... or "" for an assignment
+    std::string name;  ///< possibly dotted, e.g. Main.Study.nStep
+    std::string op;    ///< "=" or "??="
     AnyValue value;
-    std::vector<std::string> inner_comments;   ///< comments inside the statement, verbatim
-    bool modified = false;  ///< format_anyscript regenerates the statement instead of `text`
+    std::vector<std::string> inner_comments;  ///< comments inside the statement, verbatim
+    bool modified = false;                    ///< format_anyscript regenerates the statement instead of `text`
 
     bool is_vector() const { return kind == Kind::Statement && value.kind == AnyValue::Kind::Vector; }
     /// Replaces a vector's values by these spellings (each a number) and marks
@@ -59,7 +59,7 @@ struct AnyItem {
 struct AnyScriptModel {
     std::string file;
     std::vector<AnyItem> items;
-    std::string trailing;   ///< white space after the last item
+    std::string trailing;  ///< white space after the last item
 
     /// The statement named `name`, or nullptr.
     const AnyItem* find(const std::string& name) const;

@@ -1,25 +1,25 @@
 // AnyBody interpolation files: the writer (docs/anyscript.md 2-6), the
 // all-or-nothing multi-file write, and the rest skeleton of a hand BVH.
-#include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
 #include "formats/anyscript/anyscript_cut.hpp"
+#include "formats/anyscript/anyscript_reader.hpp"
 
-#include "util/error.hpp"
 #include "solve/solver.hpp"
+#include "util/error.hpp"
 
 #include "util/io_util.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
 #include <filesystem>
 #include <stdexcept>
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace rosemotion {
 
@@ -76,7 +76,7 @@ HandType side_of(const Skeleton& sk) {
 // Looks up the X, Y, Z series of named joints in an angle table.
 struct AngleSource {
     const JointAngles& a;
-    std::string prefix;   // "Right" / "Left"
+    std::string prefix;  // "Right" / "Left"
 
     int joint(const std::string& node) const {
         std::string name = prefix + node;
@@ -94,7 +94,8 @@ struct AngleSource {
             // Not measured (no arm data): the neutral posture, angle 0 (docs/anyscript.md 3).
             double v = arm && !a.wrist_measured(f) ? 0.0 : a.at(f, j)[axis];
             if (!std::isfinite(v))
-                throw std::invalid_argument("non-finite angle of " + prefix + node + " at frame " + std::to_string(f + 1));
+                throw std::invalid_argument("non-finite angle of " + prefix + node + " at frame " +
+                                            std::to_string(f + 1));
             out.push_back(format_angle_2(scale * v + add));
         }
         return out;
@@ -159,8 +160,8 @@ NamedText finger_file(int f, const AngleSource& src, const std::string& P, const
                             " (degrees, one value per frame)");
     const std::string j1 = F + "2", j2 = F + "3", j3 = F + "4";
     const std::string n1 = f == 0 ? "CMC" : "MCP", n2 = f == 0 ? "MCP" : "PIP", n3 = "DIP";
-    b.text += comment_lines(n1 + " = " + P + "Hand" + j1 + ", " + n2 + " = " + P + "Hand" + j2 + ", " + n3 + " = " +
-                            P + "Hand" + j3 + "; flexion = X, abduction = Y, deviation = Z rotation; every value negated") +
+    b.text += comment_lines(n1 + " = " + P + "Hand" + j1 + ", " + n2 + " = " + P + "Hand" + j2 + ", " + n3 + " = " + P +
+                            "Hand" + j3 + "; flexion = X, abduction = Y, deviation = Z rotation; every value negated") +
               "\n";
     const std::string h = "Hand";
     if (f == 0) {
@@ -209,8 +210,8 @@ NamedText finger_length_file(const Skeleton& skeleton, const std::string& P, con
         t += name + " = DesignVar(" + shortest_fixed(metres) + ");\n";
     };
     line("LowerArmLength", norm(off("Hand")) / 1000);
-    Vec3 sum = off("HandMiddle1") + off("HandMiddle2") + off("HandMiddle3") + off("HandMiddle4") +
-               off("HandMiddle4_Nub");
+    Vec3 sum =
+        off("HandMiddle1") + off("HandMiddle2") + off("HandMiddle3") + off("HandMiddle4") + off("HandMiddle4_Nub");
     double hand_length = norm(sum) / 1000;
     line("HandLength", hand_length);
     line("HandBreadth", hand_length * 0.098 / 0.2);
@@ -244,11 +245,14 @@ std::vector<NamedText> format_interpolation_files(const JointAngles& angles, con
     double duration = angles.times_s.back() - angles.times_s.front();
     char facts[160];
     std::snprintf(facts, sizeof facts, "%d frames over %.3f s", n, duration);
-    std::string common = "// Written by rosemotion " ROSEMOTION_VERSION " from " + one_line(header.source) + "\n" +
-                         "// Reference: " + one_line(header.reference) + "; " + facts + "; " +
-                         (side == HandType::Left ? "left hand (angles mirrored to the right-hand convention, so that flexion has the same sign for "
-                                                      "both hands; its BVH and glTF are the real left hand)" : "right hand") +
-                         "\n";
+    std::string common =
+        "// Written by rosemotion " ROSEMOTION_VERSION " from " + one_line(header.source) + "\n" +
+        "// Reference: " + one_line(header.reference) + "; " + facts + "; " +
+        (side == HandType::Left
+             ? "left hand (angles mirrored to the right-hand convention, so that flexion has the same sign for "
+               "both hands; its BVH and glTF are the real left hand)"
+             : "right hand") +
+        "\n";
     for (auto& note : header.notes) common += comment_lines("Note: " + one_line(note));
     auto head = [&](const std::string& file, const std::string& what) { return file_head(file, what, common); };
 
@@ -313,8 +317,9 @@ Skeleton hand_rest_skeleton(const Motion& motion, const std::string& file, int f
     else if (in.find("LeftHand") >= 0)
         side = HandType::Left;
     else
-        throw InputError(file, "not the 27-node hand skeleton of docs/skeleton.md 3: no joint named RightHand or "
-                               "LeftHand (a BVH written by rosemotion convert has them)");
+        throw InputError(file,
+                         "not the 27-node hand skeleton of docs/skeleton.md 3: no joint named RightHand or "
+                         "LeftHand (a BVH written by rosemotion convert has them)");
     const auto& names = hand_node_names(side);
     const auto& parents = hand_node_parents();
     std::array<int, kHandNodes> idx{};
@@ -346,7 +351,7 @@ Skeleton hand_rest_skeleton(const Motion& motion, const std::string& file, int f
     Skeleton sk = hand_skeleton_layout(side);
     for (int n = 0; n < kHandNodes; ++n) {
         Joint& j = sk.joints[static_cast<std::size_t>(n)];
-        if (idx[n] < 0) continue;   // Leap_Root absent: at the origin
+        if (idx[n] < 0) continue;  // Leap_Root absent: at the origin
         const Joint& src = in.joints[static_cast<std::size_t>(idx[n])];
         if (!position_mode) {
             j.offset = src.offset;
@@ -361,15 +366,18 @@ Skeleton hand_rest_skeleton(const Motion& motion, const std::string& file, int f
 
 void add_solve_notes(InterpolationHeader& h, bool arm_estimated, ArmEstimate arm, bool bases_reconstructed) {
     if (arm_estimated && arm == ArmEstimate::NotMeasured)
-        h.notes.push_back("no arm data in the recording: the wrist and elbow angles are not measured, so Wrist.any and "
-                          "Elbow.any hold the neutral posture in those frames (--arm-estimate identity gives the "
-                          "original program's identity-arm estimate); LowerArmLength uses the estimated elbow, "
-                          "250 mm behind the wrist (docs/skeleton.md 6.1)");
+        h.notes.push_back(
+            "no arm data in the recording: the wrist and elbow angles are not measured, so Wrist.any and "
+            "Elbow.any hold the neutral posture in those frames (--arm-estimate identity gives the "
+            "original program's identity-arm estimate); LowerArmLength uses the estimated elbow, "
+            "250 mm behind the wrist (docs/skeleton.md 6.1)");
     else if (arm_estimated)
-        h.notes.push_back("arm estimated (no arm data in the recording): wrist = mean of the metacarpal bases, "
-                          "elbow = wrist - 250 mm along the first hand direction (docs/skeleton.md 6.1); Wrist.any, "
-                          "Elbow.any and LowerArmLength depend on it");
-    if (bases_reconstructed) h.notes.push_back("bone bases reconstructed from joint positions (the recording has none)");
+        h.notes.push_back(
+            "arm estimated (no arm data in the recording): wrist = mean of the metacarpal bases, "
+            "elbow = wrist - 250 mm along the first hand direction (docs/skeleton.md 6.1); Wrist.any, "
+            "Elbow.any and LowerArmLength depend on it");
+    if (bases_reconstructed)
+        h.notes.push_back("bone bases reconstructed from joint positions (the recording has none)");
 }
 
 }  // namespace rosemotion

@@ -5,8 +5,8 @@
 // TimeSerie normalised 0..1. Frames are 1-based wherever a range is given.
 #pragma once
 
-#include "solve/angles.hpp"
 #include "model/motion.hpp"
+#include "solve/angles.hpp"
 
 #include <string>
 #include <vector>
@@ -23,9 +23,9 @@ struct NamedText {
 
 /// What the header comment of every written file says besides the tool.
 struct InterpolationHeader {
-    std::string source;                ///< input file (as the user named it)
-    std::string reference;             ///< e.g. "anybody-horizontal", or "as stored in the BVH channels"
-    std::vector<std::string> notes;    ///< one line each, e.g. "arm estimated: ..."
+    std::string source;              ///< input file (as the user named it)
+    std::string reference;           ///< e.g. "anybody-horizontal", or "as stored in the BVH channels"
+    std::vector<std::string> notes;  ///< one line each, e.g. "arm estimated: ..."
 };
 
 /// Appends the notes a solved take's files need: how the wrist and elbow

@@ -17,16 +17,15 @@
 #include <cstdint>
 #include <unordered_set>
 
-#include <cerrno>
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
 
 namespace rosemotion {
 
 namespace {
-
 
 /// resize() with the huge-page hint when the vector has to reallocate.
 void grow_values(std::vector<double>& v, std::size_t n) {
@@ -291,7 +290,8 @@ private:
             std::string_view first = name.substr(0, std::min(name.size(), name.find_first_of(" \t\v\f")));
             if (!iequals(first.substr(0, 4), "Site"))
                 fail(first.empty() ? name_at : first.data(),
-                     "expected 'Site' after 'End', found " + (first.empty() ? std::string("end of line") : quote(first)));
+                     "expected 'Site' after 'End', found " +
+                         (first.empty() ? std::string("end of line") : quote(first)));
             // "End Site4" (docs/bvh.md 2.3): unambiguous, so read as "End Site".
             if (first.size() > 4)
                 warn(first.data(), "'End " + std::string(first) + "' read as 'End Site' (most BVH readers refuse it)");
@@ -310,14 +310,16 @@ private:
         stack.push_back({index, end_site, false, keyword});
         if (!brace) {
             std::string_view tok = next_token();
-            if (tok != "{") fail(tok.data(), "expected '{' after " + what_block(stack.back()) + ", found " + quote(tok));
+            if (tok != "{")
+                fail(tok.data(), "expected '{' after " + what_block(stack.back()) + ", found " + quote(tok));
         }
     }
 
     void parse_hierarchy() {
         auto& joints = res_.motion.skeleton.joints;
         std::string_view tok = next_token();
-        if (!iequals(tok, "HIERARCHY")) fail(tok.data(), "expected HIERARCHY at the start of a BVH file, found " + quote(tok));
+        if (!iequals(tok, "HIERARCHY"))
+            fail(tok.data(), "expected HIERARCHY at the start of a BVH file, found " + quote(tok));
         std::vector<Open> stack;
         int roots = 0;
         for (;;) {
@@ -354,10 +356,11 @@ private:
                         std::string_view name = next_token();
                         Channel ch;
                         if (!parse_channel(name, ch))
-                            fail(name.data(), "expected a channel name (Xposition, Yposition, Zposition, Xrotation, "
-                                              "Yrotation, Zrotation) for channel " +
-                                                  std::to_string(c + 1) + " of " + std::to_string(n) + " of " +
-                                                  what_block(top) + ", found " + quote(name));
+                            fail(name.data(),
+                                 "expected a channel name (Xposition, Yposition, Zposition, Xrotation, "
+                                 "Yrotation, Zrotation) for channel " +
+                                     std::to_string(c + 1) + " of " + std::to_string(n) + " of " + what_block(top) +
+                                     ", found " + quote(name));
                         joints[static_cast<std::size_t>(top.joint)].channels.push_back(ch);
                     }
                     continue;
@@ -375,15 +378,16 @@ private:
                 fail(tok.data(), "expected '}' to close " + what_block(top) + " opened at line " +
                                      std::to_string(line_of(top.keyword)) + ", found " + quote(tok));
             fail(tok.data(), std::string("expected ") +
-                                 (top.end_site ? "OFFSET or '}'" : "OFFSET, CHANNELS, JOINT, End Site or '}'") + " in " +
-                                 what_block(top) + ", found " + quote(tok));
+                                 (top.end_site ? "OFFSET or '}'" : "OFFSET, CHANNELS, JOINT, End Site or '}'") +
+                                 " in " + what_block(top) + ", found " + quote(tok));
         }
     }
 
     /// "Frames" / "Frame Time" style keyword followed by ':'.
     void expect_keyword_colon(const char* at, std::string_view word, const char* display) {
         std::string_view w = letters();
-        if (!iequals(w, word)) fail(at, std::string("expected '") + display + "' after MOTION, found " + quote_line(at));
+        if (!iequals(w, word))
+            fail(at, std::string("expected '") + display + "' after MOTION, found " + quote_line(at));
     }
 
     void parse_motion() {
@@ -509,7 +513,8 @@ private:
         return lines;
     }
 
-    [[noreturn]] void frame_error(Line status, const char* bad, const char* line_start, std::int64_t n, std::int64_t C) {
+    [[noreturn]] void frame_error(Line status, const char* bad, const char* line_start, std::int64_t n,
+                                  std::int64_t C) {
         std::string frame = "frame " + std::to_string(n + 1);
         const char* line_end = line_start;
         while (line_end < end_ && !is_eol(*line_end)) ++line_end;
@@ -617,29 +622,29 @@ bool read_large_file(const std::string& path, std::string& text) {
     return ok;
 }
 
-
 }  // namespace
 
 void check_bvh_head(std::string_view h, std::int64_t file_size, const std::string& path) {
-    constexpr std::size_t kEnough = 4096;   // white space before HIERARCHY beyond this is not a BVH
+    constexpr std::size_t kEnough = 4096;  // white space before HIERARCHY beyond this is not a BVH
     std::size_t at = h.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
     while (at < h.size() && is_space(h[at])) ++at;
-    const bool whole = static_cast<std::int64_t>(h.size()) >= file_size;   // the head is the whole file
-    if (at == h.size() && (whole || h.size() < kEnough)) return;   // blank: the parser says what is missing
+    const bool whole = static_cast<std::int64_t>(h.size()) >= file_size;  // the head is the whole file
+    if (at == h.size() && (whole || h.size() < kEnough)) return;          // blank: the parser says what is missing
     constexpr std::string_view kWord = "HIERARCHY";
     const std::string_view word = h.substr(at, kWord.size());
-    const bool ok = word.size() == kWord.size() ? iequals(word, kWord)
-                                                : whole && iequals(word, kWord.substr(0, word.size()));
+    const bool ok =
+        word.size() == kWord.size() ? iequals(word, kWord) : whole && iequals(word, kWord.substr(0, word.size()));
     if (ok) return;
     std::size_t e = at;
     while (e < h.size() && !is_space(h[e])) ++e;
     const TextLocation loc = locate(h.data(), h.data() + at);
     const std::string size = std::to_string(file_size);
     throw InputError(path,
-                     at == h.size() ? "not a BVH file: nothing but white space in the first " + std::to_string(h.size()) +
-                                          " bytes (of " + size + ")"
-                                    : "expected HIERARCHY at the start of a BVH file, found " +
-                                          quote(h.substr(at, e - at)) + " (the file's " + size + " bytes were not read)",
+                     at == h.size()
+                         ? "not a BVH file: nothing but white space in the first " + std::to_string(h.size()) +
+                               " bytes (of " + size + ")"
+                         : "expected HIERARCHY at the start of a BVH file, found " + quote(h.substr(at, e - at)) +
+                               " (the file's " + size + " bytes were not read)",
                      loc.line, loc.column);
 }
 

@@ -2,8 +2,8 @@
 // number formatter: round(|x| * 10^d) to an integer and print its digits;
 // values near a rounding tie, and large values, go through std::to_chars,
 // which is exact, so the text always equals printf("%.*f").
-#include "formats/bvh/bvh_reader.hpp"
 #include "formats/bvh/bvh_writer.hpp"
+#include "formats/bvh/bvh_reader.hpp"
 
 #include "util/io_util.hpp"
 
@@ -25,7 +25,7 @@ constexpr char kDigits2[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,
+constexpr double kPow10[] = {1e0, 1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,
                              1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17};
 constexpr int kMaxDecimals = 17;
 constexpr std::size_t kFastMax = 40;   // fast path: sign + 15 digits + '.' + 17 decimals, plus a space
@@ -72,7 +72,6 @@ inline char* fixed_fast(char* o, double x) {
     }
     return o;
 }
-
 
 /// s.resize(n), reallocating with the huge-page hint when it grows.
 void grow_string(std::string& s, std::size_t n) {
@@ -122,10 +121,10 @@ struct Out {
 };
 
 struct Plan {
-    std::vector<int> order;             // joints in depth-first order
-    std::vector<int> depth;             // per joint
+    std::vector<int> order;  // joints in depth-first order
+    std::vector<int> depth;  // per joint
     std::vector<std::vector<int>> children;
-    std::vector<int> column;            // output value k -> input column
+    std::vector<int> column;  // output value k -> input column
     bool identity = true;
     int channels = 0;
 };
@@ -145,7 +144,8 @@ Plan plan(const Motion& m, bool check_values = true) {
         if (j.parent < 0) {
             ++roots;
         } else if (j.parent >= i) {
-            bad("joint '" + j.name + "' does not come after its parent (parent index " + std::to_string(j.parent) + ")");
+            bad("joint '" + j.name + "' does not come after its parent (parent index " + std::to_string(j.parent) +
+                ")");
         } else {
             pl.children[static_cast<std::size_t>(j.parent)].push_back(i);
             pl.depth[static_cast<std::size_t>(i)] = pl.depth[static_cast<std::size_t>(j.parent)] + 1;
@@ -183,8 +183,8 @@ Plan plan(const Motion& m, bool check_values = true) {
     }
     if (m.frames < 0) bad("negative frame count");
     if (check_values && m.values.size() != static_cast<std::size_t>(m.frames) * static_cast<std::size_t>(pl.channels))
-        bad("values has " + std::to_string(m.values.size()) + " numbers, expected frames x channels = " +
-            std::to_string(m.frames) + " x " + std::to_string(pl.channels));
+        bad("values has " + std::to_string(m.values.size()) +
+            " numbers, expected frames x channels = " + std::to_string(m.frames) + " x " + std::to_string(pl.channels));
     if (!std::isfinite(m.frame_time_s) || !(m.frame_time_s > 0)) bad("the frame time must be a finite number > 0");
     return pl;
 }

@@ -1,6 +1,5 @@
 #include "formats/csv/angles_csv.hpp"
 
-
 #include "util/io_util.hpp"
 
 #include <charconv>
@@ -20,8 +19,9 @@ void append_fixed(std::string& out, double v, int decimals) {
 std::string format_angles_csv(const JointAngles& a) {
     std::string out;
     if (a.left_hand)
-        out = "# left hand: angles in the mirrored right-hand convention (flexion and abduction have the same sign "
-              "as for a right hand; docs/skeleton.md 5)\n";
+        out =
+            "# left hand: angles in the mirrored right-hand convention (flexion and abduction have the same sign "
+            "as for a right hand; docs/skeleton.md 5)\n";
     int unmeasured = 0;
     for (int f = 0; f < a.frames(); ++f) unmeasured += !a.wrist_measured(f);
     if (unmeasured > 0)

@@ -61,9 +61,9 @@ Mat3 up_axis_rotation(UpAxis up);
 /// - Anything else is taken as a hand: the same rule with 0.2 m, Y up.
 struct UnitGuess {
     double metres_per_unit = 0.001;
-    std::string unit;   ///< "mm", "cm", "in", "CMU unit", "m"
+    std::string unit;  ///< "mm", "cm", "in", "CMU unit", "m"
     UpAxis up = UpAxis::Y;
-    std::string reason; ///< one line for the user, e.g. "body skeleton 167 units tall"
+    std::string reason;  ///< one line for the user, e.g. "body skeleton 167 units tall"
 };
 UnitGuess guess_bvh_frame(const Motion& motion);
 
@@ -84,17 +84,17 @@ struct GltfOptions {
 };
 
 struct GltfExportInfo {
-    int joints = 0;                 ///< joint nodes: one per skeleton joint, nodes 0..joints-1
-    int nodes = 0;                  ///< all nodes (joints, a wrapper root for several roots, the mesh node)
+    int joints = 0;  ///< joint nodes: one per skeleton joint, nodes 0..joints-1
+    int nodes = 0;   ///< all nodes (joints, a wrapper root for several roots, the mesh node)
     int keys = 0;
     int dropped_frames = 0;
-    std::vector<int> key_frames;    ///< motion frame of each key
-    std::vector<float> key_times;   ///< key times as written, seconds
+    std::vector<int> key_frames;   ///< motion frame of each key
+    std::vector<float> key_times;  ///< key times as written, seconds
     int rotation_channels = 0, translation_channels = 0;
     int vertices = 0, triangles = 0;
     std::vector<std::string> node_names;  ///< of joint node i (= skeleton joint i)
-    std::size_t file_bytes = 0;     ///< GLB size, or .gltf JSON size
-    std::size_t bin_bytes = 0;      ///< the buffer (GLB BIN chunk or .bin file)
+    std::size_t file_bytes = 0;           ///< GLB size, or .gltf JSON size
+    std::size_t bin_bytes = 0;            ///< the buffer (GLB BIN chunk or .bin file)
 };
 
 /// A serialised model, in memory.
@@ -129,17 +129,17 @@ struct Tube {
     int joint = -1, child = -1;  ///< skeleton joints; the tube moves with `joint`
     Vec3 a, b;                   ///< ends (bind pose, glTF world, metres)
     double radius_a = 0, radius_b = 0;
-    double aspect = 1;           ///< thickness / width of the cross-section (1: round)
-    Vec3 width_axis;             ///< unit, perpendicular to b - a: the cross-section's wide axis
+    double aspect = 1;  ///< thickness / width of the cross-section (1: round)
+    Vec3 width_axis;    ///< unit, perpendicular to b - a: the cross-section's wide axis
     int first_vertex = 0, vertex_count = 0;
 };
 
 struct TubeMesh {
     std::vector<Tube> tubes;
-    std::vector<Vec3> positions, normals;      ///< per vertex; normals unit length
-    std::vector<std::array<int, 4>> joints;    ///< skeleton joint indices (unused slots 0)
-    std::vector<std::array<float, 4>> weights; ///< >= 0, summing to 1 in float32
-    std::vector<std::uint32_t> indices;        ///< triangles, counter-clockwise seen from outside
+    std::vector<Vec3> positions, normals;       ///< per vertex; normals unit length
+    std::vector<std::array<int, 4>> joints;     ///< skeleton joint indices (unused slots 0)
+    std::vector<std::array<float, 4>> weights;  ///< >= 0, summing to 1 in float32
+    std::vector<std::uint32_t> indices;         ///< triangles, counter-clockwise seen from outside
 };
 
 /// The mesh for a skeleton posed at `bind` (world position of every joint,

@@ -8,8 +8,8 @@
 
 #include "util/io_util.hpp"
 
-#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -134,9 +134,7 @@ bool has_position(const Joint& j) {
 
 class Builder {
 public:
-    explicit Builder(tinygltf::Model& model) : model_(model) {
-        model_.buffers.emplace_back();
-    }
+    explicit Builder(tinygltf::Model& model) : model_(model) { model_.buffers.emplace_back(); }
 
     /// Float accessor of `components` per element (1, 3, 4 or 16), with
     /// min/max of the stored values.
@@ -281,7 +279,8 @@ void add_animation(Builder& b, tinygltf::Model& model, const Motion& m, const Gl
         std::array<double, 4> prev{};
         for (std::size_t k = 0; k < frames.size(); ++k) {
             const Local l = local_transform(m, j, frame_row(m, frames[k], channels), o.frame);
-            if (pos) tr.insert(tr.end(), {static_cast<float>(l.t.x), static_cast<float>(l.t.y), static_cast<float>(l.t.z)});
+            if (pos)
+                tr.insert(tr.end(), {static_cast<float>(l.t.x), static_cast<float>(l.t.y), static_cast<float>(l.t.z)});
             if (rot) {
                 auto q = rotation_to_quat(l.r);
                 // Same hemisphere as the previous key (naive lerp consumers).
@@ -327,11 +326,13 @@ int add_skinned_mesh(Builder& b, tinygltf::Model& model, const Motion& m, const 
     const TubeMesh mesh = make_tube_mesh(m.skeleton, bind_pos);
     if (mesh.indices.empty()) return -1;
     std::vector<float> pos, nrm, wts, ibm;
-    for (const Vec3& p : mesh.positions) pos.insert(pos.end(), {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
+    for (const Vec3& p : mesh.positions)
+        pos.insert(pos.end(), {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
     for (const Vec3& v : mesh.normals) {
         // Unit length after the float cast.
         const float x = static_cast<float>(v.x), y = static_cast<float>(v.y), z = static_cast<float>(v.z);
-        const double l = std::sqrt(static_cast<double>(x) * x + static_cast<double>(y) * y + static_cast<double>(z) * z);
+        const double l =
+            std::sqrt(static_cast<double>(x) * x + static_cast<double>(y) * y + static_cast<double>(z) * z);
         nrm.insert(nrm.end(), {static_cast<float>(x / l), static_cast<float>(y / l), static_cast<float>(z / l)});
     }
     for (const auto& w : mesh.weights) wts.insert(wts.end(), w.begin(), w.end());
@@ -351,14 +352,14 @@ int add_skinned_mesh(Builder& b, tinygltf::Model& model, const Motion& m, const 
         std::vector<std::uint8_t> js;
         for (const auto& q : mesh.joints)
             for (int c : q) js.push_back(static_cast<std::uint8_t>(c));
-        prim.attributes["JOINTS_0"] = b.add_uint(js, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 4,
-                                                 TINYGLTF_TARGET_ARRAY_BUFFER);
+        prim.attributes["JOINTS_0"] =
+            b.add_uint(js, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     } else {
         std::vector<std::uint16_t> js;
         for (const auto& q : mesh.joints)
             for (int c : q) js.push_back(static_cast<std::uint16_t>(c));
-        prim.attributes["JOINTS_0"] = b.add_uint(js, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 4,
-                                                 TINYGLTF_TARGET_ARRAY_BUFFER);
+        prim.attributes["JOINTS_0"] =
+            b.add_uint(js, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     }
     prim.attributes["WEIGHTS_0"] = b.add_float(wts, TINYGLTF_TYPE_VEC4, 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     if (mesh.positions.size() <= 65535) {

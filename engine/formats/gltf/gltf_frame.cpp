@@ -50,7 +50,8 @@ std::string lower(std::string s) {
 }
 
 bool body_word(const std::string& name) {
-    static const char* words[] = {"hip", "spine", "leg", "knee", "foot", "toe", "head", "neck", "pelvis", "chest", "thigh"};
+    static const char* words[] = {"hip",  "spine", "leg",    "knee",  "foot", "toe",
+                                  "head", "neck",  "pelvis", "chest", "thigh"};
     const std::string l = lower(name);
     for (const char* w : words)
         if (l.find(w) != std::string::npos) return true;
@@ -112,17 +113,19 @@ UnitGuess guess_bvh_frame(const Motion& m) {
     g.metres_per_unit = best->metres;
     g.unit = best->name;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%s skeleton %.4g units across -> %.3g m", body ? "body" : "hand (no body joint names)",
-                  size, size * best->metres);
+    std::snprintf(buf, sizeof buf, "%s skeleton %.4g units across -> %.3g m",
+                  body ? "body" : "hand (no body joint names)", size, size * best->metres);
     g.reason = buf;
     if (body) {
         // Up: where the head is from the root, in the first frame (else the rest pose).
         const std::vector<JointPose>& pose = m.frames > 0 ? first : rest;
         int root = 0, head = -1;
         for (std::size_t j = 0; j < m.skeleton.joints.size(); ++j)
-            if (head < 0 && lower(m.skeleton.joints[j].name).find("head") != std::string::npos) head = static_cast<int>(j);
+            if (head < 0 && lower(m.skeleton.joints[j].name).find("head") != std::string::npos)
+                head = static_cast<int>(j);
         if (head >= 0) {
-            const Vec3 d = pose[static_cast<std::size_t>(head)].position - pose[static_cast<std::size_t>(root)].position;
+            const Vec3 d =
+                pose[static_cast<std::size_t>(head)].position - pose[static_cast<std::size_t>(root)].position;
             if (d.z > 0 && d.z > std::fabs(d.y)) {
                 g.up = UpAxis::Z;
                 g.reason += ", head above the root along +Z: Z up";
@@ -139,8 +142,8 @@ std::vector<std::string> gltf_joint_names(const Skeleton& sk) {
         std::string s;
         for (char ch : j.name) {
             const unsigned char c = static_cast<unsigned char>(ch);
-            const bool bad = c < 0x20 || c == 0x7f || std::isspace(c) || ch == '.' || ch == ':' || ch == '/' || ch == '[' ||
-                             ch == ']';
+            const bool bad = c < 0x20 || c == 0x7f || std::isspace(c) || ch == '.' || ch == ':' || ch == '/' ||
+                             ch == '[' || ch == ']';
             s += bad ? '_' : ch;
         }
         if (s.empty()) s = "joint";

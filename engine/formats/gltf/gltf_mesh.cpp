@@ -39,11 +39,16 @@ Radii hand_radii(int child) {
     static const double scale[4] = {1.0, 1.03, 0.96, 0.85};
     const double s = scale[finger];
     switch (bone) {
-    case 0: return {0.012 * s, 0.012 * s, 0.60, true};
-    case 1: return {0.0118 * s, 0.0108 * s, 0.80, true};
-    case 2: return {0.0096 * s, 0.0087 * s};
-    case 3: return {0.0087 * s, 0.0079 * s};
-    default: return {0.0079 * s, 0.0069 * s};
+        case 0:
+            return {0.012 * s, 0.012 * s, 0.60, true};
+        case 1:
+            return {0.0118 * s, 0.0108 * s, 0.80, true};
+        case 2:
+            return {0.0096 * s, 0.0087 * s};
+        case 3:
+            return {0.0087 * s, 0.0079 * s};
+        default:
+            return {0.0079 * s, 0.0069 * s};
     }
 }
 
@@ -59,7 +64,7 @@ double smoothstep01(double t) {
 
 Vec3 any_perpendicular(Vec3 u) {
     Vec3 axis = std::fabs(u.x) <= std::fabs(u.y) && std::fabs(u.x) <= std::fabs(u.z) ? Vec3{1, 0, 0}
-                : std::fabs(u.y) <= std::fabs(u.z)                                  ? Vec3{0, 1, 0}
+                : std::fabs(u.y) <= std::fabs(u.z)                                   ? Vec3{0, 1, 0}
                                                                                      : Vec3{0, 0, 1};
     return normalized(cross(u, axis));
 }
@@ -72,7 +77,8 @@ std::vector<int> hand_ids(const Skeleton& sk) {
         bool all = true;
         for (int n = 0; n < kHandNodes && all; ++n) all = sk.find(names[static_cast<std::size_t>(n)]) >= 0;
         if (!all) continue;
-        for (int n = 0; n < kHandNodes; ++n) ids[static_cast<std::size_t>(sk.find(names[static_cast<std::size_t>(n)]))] = n;
+        for (int n = 0; n < kHandNodes; ++n)
+            ids[static_cast<std::size_t>(sk.find(names[static_cast<std::size_t>(n)]))] = n;
         return ids;
     }
     return {};
@@ -114,7 +120,9 @@ void append_tube(TubeMesh& mesh, Tube& t) {
     mesh.positions.push_back(t.b + u * t.radius_b);
     const std::uint32_t nr = static_cast<std::uint32_t>(rings.size());
     const std::uint32_t pole_a = base, pole_b = base + 1 + nr * kSides;
-    auto ring_v = [&](std::uint32_t ring, int side) { return base + 1 + ring * kSides + static_cast<std::uint32_t>(side % kSides); };
+    auto ring_v = [&](std::uint32_t ring, int side) {
+        return base + 1 + ring * kSides + static_cast<std::uint32_t>(side % kSides);
+    };
     for (int j = 0; j < kSides; ++j) {
         mesh.indices.insert(mesh.indices.end(), {pole_a, ring_v(0, j + 1), ring_v(0, j)});
         for (std::uint32_t i = 0; i + 1 < nr; ++i) {

@@ -2,11 +2,11 @@
 // plain JSON arrays of v6 frames and JSON-lines streams (docs/recording.md 2-3).
 #include "formats/leap/leap_recording.hpp"
 
-#include "util/error.hpp"
-#include "util/text_limits.hpp"
-#include "util/io_util.hpp"
 #include "formats/leap/lzstring.hpp"
 #include "solve/reconstruct.hpp"
+#include "util/error.hpp"
+#include "util/io_util.hpp"
+#include "util/text_limits.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -109,8 +109,8 @@ struct ConvertStats {
     bool any_bases_missing = false;
     bool any_arm_missing = false;
     bool any_carp_missing = false;
-    ReconstructHistory own;                  // continuity over a recording's frames
-    ReconstructHistory* history = &own;      // or the caller's (a live stream)
+    ReconstructHistory own;              // continuity over a recording's frames
+    ReconstructHistory* history = &own;  // or the caller's (a live stream)
 };
 
 Hand convert_hand(const json& h) {
@@ -131,8 +131,8 @@ Hand convert_hand(const json& h) {
     hand.palm.position = req_vec3(h, "palmPosition");
     hand.palm.normal = req_vec3(h, "palmNormal");
     hand.palm.direction = req_vec3(h, "direction");
-    hand.palm.stabilized_position = member(h, "stabilizedPalmPosition") ? req_vec3(h, "stabilizedPalmPosition")
-                                                                        : hand.palm.position;
+    hand.palm.stabilized_position =
+        member(h, "stabilizedPalmPosition") ? req_vec3(h, "stabilizedPalmPosition") : hand.palm.position;
     hand.palm.velocity = member(h, "palmVelocity") ? req_vec3(h, "palmVelocity") : Vec3{};
     hand.palm.width_mm = opt_num(h, "palmWidth", 0);
     if (member(h, "elbow") && member(h, "wrist") && member(h, "armBasis")) {
@@ -228,8 +228,9 @@ bool convert_frame(const json& f, Frame& out, ConvertStats& stats) {
             kept.push_back(h);
             continue;
         }
-        if (fingers != 5) throw FrameError("hand " + std::to_string(h.id) + " has " + std::to_string(fingers) +
-                                           " fingers, expected 5");
+        if (fingers != 5)
+            throw FrameError("hand " + std::to_string(h.id) + " has " + std::to_string(fingers) +
+                             " fingers, expected 5");
         if (!bases_ok[k]) {
             stats.any_bases_missing = true;
             reconstruct_bone_bases(h, stats.history);
@@ -333,7 +334,8 @@ void add_json_lines(Take& take, std::string_view text, const std::string& name, 
         if (nl == std::string_view::npos) nl = text.size();
         std::string_view line = text.substr(pos, nl - pos);
         ++line_no;
-        bool blank = std::all_of(line.begin(), line.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
+        bool blank =
+            std::all_of(line.begin(), line.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
         if (!blank) {
             json j;
             try {
@@ -364,7 +366,8 @@ void add_playback_recording(Take& take, const json& doc, bool lz, const std::str
     if (!frames.is_array()) throw InputError(name, "\"frames\" is not an array");
     bool packed = !frames.empty() && frames[0].is_array() && !frames[0].empty() && frames[0][0].is_string();
     take.info.format = "leapjs-playback formatVersion " + version + (lz ? " (.json.lz)" : " (.json)");
-    if (const json* g = member(meta, "generatedBy"); g && g->is_string()) take.info.format += ", " + g->get<std::string>();
+    if (const json* g = member(meta, "generatedBy"); g && g->is_string())
+        take.info.format += ", " + g->get<std::string>();
     if (const json* s = member(meta, "serviceVersion"); s && s->is_string())
         take.info.device = "Leap service " + s->get<std::string>();
     else if (const json* lv = member(meta, "leapVersion"); lv && lv->is_string())
@@ -372,8 +375,7 @@ void add_playback_recording(Take& take, const json& doc, bool lz, const std::str
     if (const json* fr = member(meta, "frameRate")) {
         try {
             take.info.declared_frame_rate = fr->is_string() ? std::stod(fr->get<std::string>()) : fr->get<double>();
-        } catch (...) {
-        }
+        } catch (...) {}
     }
     if (const json* n = member(meta, "frames"); n && n->is_number()) take.info.declared_frames = n->get<std::int64_t>();
     add_frames(take, frames, packed, name, stats);
@@ -413,7 +415,7 @@ Take parse_leap_recording(std::string_view bytes, const std::string& name) {
     ConvertStats stats;
     json doc;
     bool json_lines = false;
-    check_json_nesting(text, name);   // before the parser builds a tree of it
+    check_json_nesting(text, name);  // before the parser builds a tree of it
     try {
         doc = json::parse(text);
     } catch (const json::parse_error& e) {
@@ -438,7 +440,8 @@ Take parse_leap_recording(std::string_view bytes, const std::string& name) {
         take.info.format = "single v6 frame";
         Frame fr;
         try {
-            if (!convert_frame(doc, fr, stats)) throw InputError(name, "JSON object is neither a recording nor a v6 frame");
+            if (!convert_frame(doc, fr, stats))
+                throw InputError(name, "JSON object is neither a recording nor a v6 frame");
         } catch (const FrameError& e) {
             throw InputError(name, e.what());
         }

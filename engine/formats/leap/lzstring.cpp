@@ -85,8 +85,8 @@ Payload decode_base64(std::string_view in) {
     std::uint8_t* out = p.bytes.data();
     std::size_t nb = 0;
     std::uint32_t acc = 0;
-    int nsext = 0;       // sextets in acc
-    bool padded = false; // saw '='
+    int nsext = 0;        // sextets in acc
+    bool padded = false;  // saw '='
     const auto* s = reinterpret_cast<const unsigned char*>(in.data());
     for (std::size_t i = 0; i < in.size(); ++i) {
         std::uint8_t v = kDecode[s[i]];
@@ -153,10 +153,10 @@ public:
     std::uint32_t read(unsigned n) {
         std::uint64_t w;
         std::memcpy(&w, data_ + (pos_ >> 3), 8);
-        w = __builtin_bswap64(w) << (pos_ & 7);  // big-endian window (GCC/Clang builtin)
+        w = __builtin_bswap64(w) << (pos_ & 7);          // big-endian window (GCC/Clang builtin)
         auto top = static_cast<std::uint32_t>(w >> 32);  // next 32 stream bits, first at bit 31
         pos_ += n;
-        std::uint32_t r = reverse32(top);                 // first stream bit now at bit 0
+        std::uint32_t r = reverse32(top);  // first stream bit now at bit 0
         return n >= 32 ? r : (r & ((std::uint32_t{1} << n) - 1));
     }
 
@@ -272,10 +272,20 @@ std::vector<char16_t> utf8_to_utf16(std::string_view s) {
         }
         int extra;
         std::uint32_t cp, min;
-        if ((c & 0xE0) == 0xC0) { extra = 1; cp = c & 0x1F; min = 0x80; }
-        else if ((c & 0xF0) == 0xE0) { extra = 2; cp = c & 0x0F; min = 0x800; }
-        else if ((c & 0xF8) == 0xF0) { extra = 3; cp = c & 0x07; min = 0x10000; }
-        else bad(i);
+        if ((c & 0xE0) == 0xC0) {
+            extra = 1;
+            cp = c & 0x1F;
+            min = 0x80;
+        } else if ((c & 0xF0) == 0xE0) {
+            extra = 2;
+            cp = c & 0x0F;
+            min = 0x800;
+        } else if ((c & 0xF8) == 0xF0) {
+            extra = 3;
+            cp = c & 0x07;
+            min = 0x10000;
+        } else
+            bad(i);
         if (i + static_cast<std::size_t>(extra) >= n) bad(i);
         for (int k = 1; k <= extra; ++k) {
             unsigned cc = b[i + static_cast<std::size_t>(k)];
@@ -407,9 +417,8 @@ bool decode_stream(std::string_view base64, const Payload& p, OutBuf<Unit>& out)
         } else if (c == dict.size()) {
             e = Span{w.start, w.len + 1};  // w + w[0]
         } else {
-            fail(offset_of_bit(base64, p, code_at),
-                 "corrupt lz-string stream (code " + std::to_string(c) + " beyond dictionary size " +
-                     std::to_string(dict.size()) + ")");
+            fail(offset_of_bit(base64, p, code_at), "corrupt lz-string stream (code " + std::to_string(c) +
+                                                        " beyond dictionary size " + std::to_string(dict.size()) + ")");
         }
         room(e.len);
         const auto start = static_cast<std::uint32_t>(out.size());
@@ -436,7 +445,6 @@ std::string lz_decompress_base64(std::string_view base64) {
     const std::u16string u = wide.take();
     return utf16_to_utf8(u.data(), u.size());
 }
-
 
 namespace {
 // Base64 of 16-bit units as big-endian byte pairs, '=' padded (lz-string's
@@ -496,9 +504,9 @@ std::string lz_compress_base64(std::string_view utf8) {
     };
 
     bool have_w = false;
-    std::uint32_t w_code = 0;   // code of w
-    bool w_single = false;      // w is one unit
-    char16_t w_unit = 0;        // that unit, when w_single
+    std::uint32_t w_code = 0;  // code of w
+    bool w_single = false;     // w is one unit
+    char16_t w_unit = 0;       // that unit, when w_single
 
     auto emit_w = [&] {
         if (w_single && pending[w_unit]) {

@@ -7,12 +7,17 @@
 #include "formats/leap/leap_recording.hpp"
 
 #include "util/error.hpp"
-#include "util/text_limits.hpp"
 #include "util/io_util.hpp"
+#include "util/text_limits.hpp"
 
-#include <nlohmann/json.hpp>
 #include <zlib.h>
+#include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -21,13 +26,8 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fcntl.h>
 #include <functional>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <pthread.h>
 #include <stdexcept>
-#include <unistd.h>
 
 static_assert(std::endian::native == std::endian::little, "the take format is little-endian; add byte swapping");
 
@@ -176,8 +176,7 @@ TakeWriter::~TakeWriter() {
             TakeEnd e;
             e.stop_reason = "writer destroyed";
             close(e);
-        } catch (...) {
-        }
+        } catch (...) {}
     }
 }
 
@@ -317,11 +316,12 @@ void TakeWriter::close(const TakeEnd& end) {
 std::string TakeRecovery::summary() const {
     std::string s;
     if (closed && problems.empty()) {
-        s = "complete take: " + std::to_string(frames) + " frames in " + std::to_string(good_chunks) +
-            " chunks, " + std::to_string(file_bytes) + " bytes";
+        s = "complete take: " + std::to_string(frames) + " frames in " + std::to_string(good_chunks) + " chunks, " +
+            std::to_string(file_bytes) + " bytes";
     } else {
-        s = std::string(closed ? "damaged take" : "interrupted take (not closed: the recording was killed or is "
-                                                  "still running)") +
+        s = std::string(closed ? "damaged take"
+                               : "interrupted take (not closed: the recording was killed or is "
+                                 "still running)") +
             ": recovered " + std::to_string(frames) + " frames from " + std::to_string(good_chunks) + " good chunks (" +
             std::to_string(bytes_used) + " of " + std::to_string(file_bytes) + " bytes)";
         if (bad_chunks) s += ", " + std::to_string(bad_chunks) + " damaged chunk(s) skipped";
@@ -338,9 +338,7 @@ bool file_is_take(const std::string& path) {
     return ok;
 }
 
-bool is_take_file(std::string_view bytes) {
-    return bytes.size() >= 8 && std::memcmp(bytes.data(), kTakeMagic, 8) == 0;
-}
+bool is_take_file(std::string_view bytes) { return bytes.size() >= 8 && std::memcmp(bytes.data(), kTakeMagic, 8) == 0; }
 
 namespace {
 
@@ -456,7 +454,8 @@ std::uint16_t parse_take_header(std::string_view b, const std::string& name, Tak
                                    std::to_string(sizeof(TakeHandRecord)));
     if (meta_size > b.size() - kTakeHeaderSize)
         throw InputError(name, "truncated take header: metadata of " + std::to_string(meta_size) +
-                                   " bytes (byte 20) runs past the end of the file at byte " + std::to_string(b.size()));
+                                   " bytes (byte 20) runs past the end of the file at byte " +
+                                   std::to_string(b.size()));
     std::uint32_t hc = crc(b.data(), 60);
     hc = crc(b.data() + kTakeHeaderSize, meta_size, hc);
     if (hc != load<std::uint32_t>(b.data() + 60))
@@ -535,7 +534,8 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
         if (b.size() - pos < kTakeChunkHeaderSize || !header_ok(b.data() + pos)) {
             std::size_t next = resync(b, pos + 1);
             if (next == std::string::npos) {
-                if (b.size() - pos < kTakeChunkHeaderSize || read_chunk_header(b.data() + pos).marker == kTakeChunkMarker)
+                if (b.size() - pos < kTakeChunkHeaderSize ||
+                    read_chunk_header(b.data() + pos).marker == kTakeChunkMarker)
                     rec.problems.push_back("torn tail at " + at(pos) + ": the last " + std::to_string(b.size() - pos) +
                                            " bytes are an incomplete chunk header and were dropped");
                 else
@@ -553,8 +553,9 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
         const std::size_t payload = pos + kTakeChunkHeaderSize;
         if (h.size > b.size() - payload) {
             rec.problems.push_back("torn tail at " + at(pos) + ": the last chunk (" + std::to_string(h.count) +
-                                   (h.type == 1 ? " frames" : " items") + ") has " + std::to_string(b.size() - payload) +
-                                   " of its " + std::to_string(h.size) + " payload bytes; dropped");
+                                   (h.type == 1 ? " frames" : " items") + ") has " +
+                                   std::to_string(b.size() - payload) + " of its " + std::to_string(h.size) +
+                                   " payload bytes; dropped");
             break;
         }
         const char* p = b.data() + payload;
@@ -568,9 +569,10 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
                 bad = parse_frames(p, h.size, h.count, arm_missing,
                                    [&](const TakeFrameRecord& fr, const TakeHandRecord* hr) { store->add(fr, hr); });
             else
-                bad = parse_frames(p, h.size, h.count, arm_missing, [&](const TakeFrameRecord& fr, const TakeHandRecord* hr) {
-                    c.take.frames.push_back(decode_frame(fr, hr));
-                });
+                bad = parse_frames(p, h.size, h.count, arm_missing,
+                                   [&](const TakeFrameRecord& fr, const TakeHandRecord* hr) {
+                                       c.take.frames.push_back(decode_frame(fr, hr));
+                                   });
             if (!bad.empty()) throw InputError(name, "frames chunk at " + at(pos) + " " + bad);
             rec.frames += h.count;
         } else if (ok && h.type == static_cast<std::uint16_t>(TakeChunkType::Events)) {

@@ -20,13 +20,13 @@
 // in the legacy convention, hand.hpp). A hand frame takes 836 + 32 bytes.
 #pragma once
 
-#include "model/hand.hpp"
 #include "model/frame_store.hpp"
+#include "model/hand.hpp"
 #include "model/hand_record.hpp"
 
 #include <condition_variable>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -57,20 +57,20 @@ struct TakeMetadata {
     double fps_setting = 0;      ///< frame-rate setting (docs/recording.md 6.3); 0: every frame kept
     double nominal_rate_hz = 0;  ///< the source's own rate where known
     std::int64_t start_unix_us = 0;
-    std::string start_time;      ///< ISO 8601 UTC
-    std::string host;            ///< machine name
-    std::string writer;          ///< "rosemotion 0.1.0"
+    std::string start_time;  ///< ISO 8601 UTC
+    std::string host;        ///< machine name
+    std::string writer;      ///< "rosemotion 0.1.0"
 };
 
 /// Written when a recording stops cleanly (the type-3 chunk).
 struct TakeEnd {
-    std::string stop_reason;     ///< "duration reached", "source ended", "interrupted (SIGINT)", ...
+    std::string stop_reason;  ///< "duration reached", "source ended", "interrupted (SIGINT)", ...
     std::int64_t end_unix_us = 0;
     std::int64_t frames_from_source = 0;
     std::int64_t frames_recorded = 0;
-    std::int64_t frames_dropped = 0;   ///< lost in the capture ring (consumer too slow)
-    std::int64_t hands_dropped = 0;    ///< beyond kTakeMaxHands in a frame
-    std::string device;                ///< the source's device description at the end (known by then)
+    std::int64_t frames_dropped = 0;  ///< lost in the capture ring (consumer too slow)
+    std::int64_t hands_dropped = 0;   ///< beyond kTakeMaxHands in a frame
+    std::string device;               ///< the source's device description at the end (known by then)
 };
 
 struct TakeEvent {
@@ -80,12 +80,12 @@ struct TakeEvent {
 
 /// What a reader found, byte offsets included.
 struct TakeRecovery {
-    bool closed = false;             ///< an end chunk was read
+    bool closed = false;  ///< an end chunk was read
     std::int64_t file_bytes = 0;
-    std::int64_t bytes_used = 0;     ///< header + every good chunk
+    std::int64_t bytes_used = 0;  ///< header + every good chunk
     int good_chunks = 0, bad_chunks = 0;
     std::int64_t frames = 0;
-    std::vector<std::string> problems;   ///< each names its byte offsets
+    std::vector<std::string> problems;  ///< each names its byte offsets
     /// One line: "complete take: ..." or "interrupted take: recovered ...".
     std::string summary() const;
 };
@@ -128,9 +128,9 @@ std::shared_ptr<const FrameStore> read_take_file_store(const std::string& path);
 std::shared_ptr<const FrameStore> read_frame_store(const std::string& path);
 
 struct TakeWriterOptions {
-    int flush_period_ms = 50;      ///< a chunk is written at least this often while frames arrive
-    int sync_period_ms = 1000;     ///< fdatasync this often (power loss); a process kill loses only unflushed frames
-    bool overwrite = false;        ///< replace an existing file (otherwise it is an error)
+    int flush_period_ms = 50;   ///< a chunk is written at least this often while frames arrive
+    int sync_period_ms = 1000;  ///< fdatasync this often (power loss); a process kill loses only unflushed frames
+    bool overwrite = false;     ///< replace an existing file (otherwise it is an error)
 };
 
 /// Appends frames to a new take from its own writer thread. append() only
