@@ -88,3 +88,10 @@ target_include_directories(rosemotion_render PUBLIC ${ROSEMOTION_GLCOREARB_DIR} 
 set_source_files_properties(${ROSEMOTION_ENGINE_DIR}/render/font_data.cpp PROPERTIES
   OBJECT_DEPENDS ${ROSEMOTION_FONT_FILE}
   COMPILE_DEFINITIONS "ROSEMOTION_FONT_FILE=\"${ROSEMOTION_FONT_FILE}\"")
+
+# ---- reports: take reports (HTML), plots (SVG and PNG) and the comparison with
+# another system's measurement (docs/report.md). Draws its PNG plots in
+# software with the renderer's font and image code; snapshots and contact
+# sheets through the headless renderer.
+rosemotion_engine_library(report DIRS report PUBLIC rosemotion_edit rosemotion_anybody rosemotion_render
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -19,6 +19,9 @@ debs=(
 )
 # scripts/fuzz.sh only (ROSEMOTION_SETUP_FUZZ=1): clang with libFuzzer and its sanitizer runtimes.
 [ "${ROSEMOTION_SETUP_FUZZ:-0}" = 1 ] && debs+=(clang)
+# The report test only (ROSEMOTION_SETUP_CHROMIUM=1, tests/render_report.cpp):
+# headless Chromium opens `rosemotion report`'s HTML and screenshots it.
+[ "${ROSEMOTION_SETUP_CHROMIUM:-0}" = 1 ] && debs+=(chromium)
 need_node=1
 if command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; then need_node=0; fi
 [ "$need_node" = 1 ] && debs+=(nodejs npm)

@@ -2,7 +2,7 @@
 file(GLOB ROSEMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(rosemotion ${ROSEMOTION_CLI_SOURCES})
 target_include_directories(rosemotion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rosemotion PRIVATE rosemotion_engine rosemotion_render rosemotion_capture rosemotion_bench rosemotion_editor CLI11::CLI11 rosemotion_warnings)
+target_link_libraries(rosemotion PRIVATE rosemotion_engine rosemotion_report rosemotion_render rosemotion_capture rosemotion_bench rosemotion_editor CLI11::CLI11 rosemotion_warnings)
 target_compile_definitions(rosemotion PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}"
   ROSEMOTION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(rosemotion PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
