@@ -95,3 +95,4 @@ set_source_files_properties(${ROSEMOTION_ENGINE_DIR}/render/font_data.cpp PROPER
 # sheets through the headless renderer.
 rosemotion_engine_library(report DIRS report PUBLIC rosemotion_edit rosemotion_anybody rosemotion_render
   PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(rosemotion_report PRIVATE ROSEMOTION_REPORT_VERSION="${PROJECT_VERSION}")

@@ -585,9 +585,11 @@ void add_bench_command(CLI::App& app, CommandRunner& run) {
     rcmd->callback([&run, r] { run = [r] { return run_bench_render(*r); }; });
     add_bench_capture_command(*cmd, run);
     add_bench_edit_command(*cmd, run);
+    add_bench_report_command(*cmd, run);
     cmd->callback([&run, a, cmd] {
         // `bench render` and `bench capture` set their own runners.
         if (cmd->got_subcommand("render") || cmd->got_subcommand("capture") || cmd->got_subcommand("edit") ||
+            cmd->got_subcommand("report") ||
             cmd->got_subcommand("editor"))  // `bench editor`: app/editor/editor_bench.cpp
             return;
         run = [a] { return run_bench(*a); };

@@ -24,6 +24,9 @@ void add_bench_edit_command(CLI::App& bench, CommandRunner& run);
 CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run);  ///< the `anybody` group (cut, ...)
 /// `compare` (cmd_compare.cpp) and `report` (cmd_report.cpp): docs/report.md.
 void add_compare_command(CLI::App& app, CommandRunner& run);
+void add_report_command(CLI::App& app, CommandRunner& run);
+/// `bench report`, a subcommand of `bench` (cmd_report.cpp).
+void add_bench_report_command(CLI::App& bench, CommandRunner& run);
 
 /// Parses "A:B" (1-based, inclusive; either side may be empty).
 bool parse_range(const std::string& s, int& first, int& last);

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     rosemotion::app::add_bench_command(app, run);
     rosemotion::app::add_anybody_command(app, run);
     rosemotion::app::add_compare_command(app, run);
+    rosemotion::app::add_report_command(app, run);
     rosemotion::editor::add_edit_command(app, run);
     rosemotion::editor::add_bench_editor_command(*app.get_subcommand("bench"), run);  // `bench editor`
     try {

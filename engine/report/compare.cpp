@@ -336,15 +336,26 @@ AngleSeries load_angle_series(const std::string& path, const std::string& joint,
         s = parse_our_csv(read_file(path), path, joint, axis);
     } else if (!take && !file_is_edit(path) && sniff_input(head, path) == InputKind::Bvh) {
         LoadedInput in = load_input(path);
-        s = series_of(angles_of(in.bvh->motion), path, joint, axis);
+        return angle_series_of(angles_of(in.bvh->motion), path, joint, axis, flexion);
     } else {
-        s = series_of(solve_file(path, joint), path, joint, axis);
+        return angle_series_of(solve_file(path, joint), path, joint, axis, flexion);
     }
     const bool negate = flexion && axis == 0 && flexion_is_negative_x(s.label);
     if (negate)
         for (double& v : s.deg) v = -v;
     s.label = axis_label(s.label, axis, negate);
     if (s.size() < 2) throw InputError(path, "fewer than 2 frames with a value of " + s.label);
+    return s;
+}
+
+AngleSeries angle_series_of(const JointAngles& angles, const std::string& source, const std::string& joint, int axis,
+                            bool flexion) {
+    AngleSeries s = series_of(angles, source, joint, axis);
+    const bool negate = flexion && axis == 0 && flexion_is_negative_x(s.label);
+    if (negate)
+        for (double& v : s.deg) v = -v;
+    s.label = axis_label(s.label, axis, negate);
+    if (s.size() < 2) throw InputError(source, "fewer than 2 frames with a value of " + s.label);
     return s;
 }
 

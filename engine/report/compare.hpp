@@ -8,6 +8,8 @@
 // sample at reference time t belongs to OURS time t + offset_s.
 #pragma once
 
+#include "solve/angles.hpp"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +58,13 @@ AngleSeries parse_time_angle_csv(const std::string& text, const std::string& nam
 /// read bending as positive like a goniometer. Throws InputError naming the
 /// file (unknown joint: with the names it has).
 AngleSeries load_angle_series(const std::string& path, const std::string& joint, int axis, bool flexion);
+
+/// One joint and axis of an angle table (full or short joint name; axis 0,
+/// 1, 2), flexion-signed as load_angle_series does; frames whose wrist and
+/// elbow are not measured are skipped for those joints. Throws InputError
+/// naming `source` for an unknown joint (with the names there are).
+AngleSeries angle_series_of(const JointAngles& angles, const std::string& source, const std::string& joint, int axis,
+                            bool flexion);
 
 struct CompareOptions {
     std::optional<double> offset_s;  ///< given: no search
