@@ -368,22 +368,29 @@ double median_interval(const AngleSeries& s) {
     return d[d.size() / 2];
 }
 
-// Values of s at times t0 + i*dt (i < n) of s's own clock, linearly
+// Values of s at the given times of s's own clock (ascending), linearly
 // interpolated; NaN outside it and inside gaps of more than 2.5 median intervals.
-std::vector<double> resample(const AngleSeries& s, double t0, double dt, int n) {
-    std::vector<double> out(static_cast<std::size_t>(std::max(n, 0)), kNaN);
+std::vector<double> values_at(const AngleSeries& s, const std::vector<double>& times) {
+    std::vector<double> out(times.size(), kNaN);
     const double max_gap = 2.5 * median_interval(s);
     std::size_t k = 0;
-    for (int i = 0; i < n; ++i) {
-        const double t = t0 + i * dt;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double t = times[i];
         if (t < s.t_s.front() - 1e-9 || t > s.t_s.back() + 1e-9) continue;
         while (k + 2 < s.t_s.size() && s.t_s[k + 1] <= t) ++k;
         const double ta = s.t_s[k], tb = s.t_s[k + 1];
         if (tb - ta > max_gap) continue;
         const double u = std::clamp((t - ta) / (tb - ta), 0.0, 1.0);
-        out[static_cast<std::size_t>(i)] = s.deg[k] + (s.deg[k + 1] - s.deg[k]) * u;
+        out[i] = s.deg[k] + (s.deg[k + 1] - s.deg[k]) * u;
     }
     return out;
+}
+
+// The same at t0 + i*dt, i < n.
+std::vector<double> resample(const AngleSeries& s, double t0, double dt, int n) {
+    std::vector<double> times(static_cast<std::size_t>(std::max(n, 0)));
+    for (int i = 0; i < n; ++i) times[static_cast<std::size_t>(i)] = t0 + i * dt;
+    return values_at(s, times);
 }
 
 struct Grid {
@@ -535,13 +542,28 @@ CompareResult compare_series(const AngleSeries& ours, const AngleSeries& ref, co
     }
     const double t0 = std::max(ours.t_s.front(), ref.t_s.front() + r.offset_s);
     const double t1 = std::min(ours.t_s.back(), ref.t_s.back() + r.offset_s);
-    const int n = t1 > t0 ? static_cast<int>(std::floor((t1 - t0) / r.step_s + 1e-9)) + 1 : 0;
-    const std::vector<double> a = resample(ours, t0, r.step_s, n), b = resample(ref, t0 - r.offset_s, r.step_s, n);
-    for (int i = 0; i < n; ++i)
-        if (!std::isnan(a[static_cast<std::size_t>(i)]) && !std::isnan(b[static_cast<std::size_t>(i)])) {
-            r.t_s.push_back(t0 + i * r.step_s);
-            r.ours_deg.push_back(a[static_cast<std::size_t>(i)]);
-            r.ref_deg.push_back(b[static_cast<std::size_t>(i)]);
+    // Common times (OURS clock): a uniform grid when a step is given, else
+    // the samples of the coarser series (the finer one is interpolated).
+    std::vector<double> times;
+    if (o.step_s > 0) {
+        for (double t = t0; t <= t1 + 1e-9; t = t0 + static_cast<double>(times.size()) * o.step_s) times.push_back(t);
+    } else if (median_interval(ref) >= median_interval(ours)) {
+        r.step_s = median_interval(ref);
+        for (double t : ref.t_s)
+            if (t + r.offset_s >= t0 - 1e-9 && t + r.offset_s <= t1 + 1e-9) times.push_back(t + r.offset_s);
+    } else {
+        r.step_s = median_interval(ours);
+        for (double t : ours.t_s)
+            if (t >= t0 - 1e-9 && t <= t1 + 1e-9) times.push_back(t);
+    }
+    std::vector<double> shifted(times);
+    for (double& t : shifted) t -= r.offset_s;
+    const std::vector<double> a = values_at(ours, times), b = values_at(ref, shifted);
+    for (std::size_t i = 0; i < times.size(); ++i)
+        if (!std::isnan(a[i]) && !std::isnan(b[i])) {
+            r.t_s.push_back(times[i]);
+            r.ours_deg.push_back(a[i]);
+            r.ref_deg.push_back(b[i]);
         }
     r.samples = static_cast<int>(r.t_s.size());
     if (r.samples < 10) {

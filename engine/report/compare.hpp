@@ -69,7 +69,10 @@ AngleSeries angle_series_of(const JointAngles& angles, const std::string& source
 struct CompareOptions {
     std::optional<double> offset_s;  ///< given: no search
     double max_offset_s = 0;         ///< search |offset| up to this; 0: any offset leaving half the shorter series
-    double step_s = 0;               ///< common time step; 0: the finer median frame interval of the two
+    /// Common times every step_s seconds; 0: the sample times of the coarser
+    /// series (larger median frame interval), the finer one interpolated.
+    /// (The offset search always uses the finer interval.)
+    double step_s = 0;
 };
 
 /// The agreement figures over the common times (differences d = ours - ref).
@@ -91,8 +94,8 @@ struct CompareResult {
     std::vector<double> t_s, ours_deg, ref_deg;  ///< the common samples (NaN-free)
 };
 
-/// Resamples both to common times (linear interpolation; no value across a
-/// gap of more than 2.5 median frame intervals), finds the offset by
+/// Puts both on common times (CompareOptions::step_s; linear interpolation,
+/// no value across a gap of more than 2.5 median frame intervals), finds the offset by
 /// cross-correlation unless given (coarse search over every allowed lag,
 /// of the peaks within 0.002 of the best the one nearest to 0, refined at
 /// the full step, then a parabola through the peak), and
