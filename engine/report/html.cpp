@@ -77,12 +77,12 @@ p.sub { color: #5c6370; margin: 0 0 4mm; }
 table { border-collapse: collapse; margin: 2mm 0; font-size: 9.5pt; }
 th, td { border-bottom: 1px solid #e1e4e9; padding: 1mm 3mm 1mm 0; text-align: left; vertical-align: top; }
 td.n { text-align: right; font-variant-numeric: tabular-nums; }
-table.rom { columns: 2; }
+table.rom th { text-align: right; } table.rom th:first-child { text-align: left; }
 figure { margin: 2mm 0 4mm; break-inside: avoid; page-break-inside: avoid; }
 figcaption { font-size: 9pt; color: #5c6370; margin-top: 1mm; }
 img.plot, img.sheet { width: 100%; height: auto; display: block; }
 .snaps { display: flex; flex-wrap: wrap; gap: 3mm; }
-.snaps figure { width: calc(50% - 1.5mm); margin: 0; }
+.snaps figure { width: calc(33.3% - 2mm); margin: 0; }
 .snaps img { width: 100%; height: auto; display: block; border: 1px solid #e1e4e9; }
 .note { color: #8a4b08; }
 @media print { body { padding: 0; max-width: none; } h2 { break-before: auto; } }

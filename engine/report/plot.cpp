@@ -151,8 +151,18 @@ void draw_data(Canvas& c, const Plot& p, const Frame& f) {
 
 // Rule labels at the right end of their lines, and the legend under the title.
 void draw_labels(Canvas& c, const Plot& p, const Frame& f, double fs, double width) {
-    for (const PlotRule& r : p.rules)
-        if (!r.label.empty()) c.text(r.label, f.right + 4, f.py(r.y) - fs * 0.6, fs, r.color, Align::Left);
+    std::vector<double> used;  // label tops so far: a label that would overlap one moves down
+    for (const PlotRule& r : p.rules) {
+        if (r.label.empty()) continue;
+        double y = f.py(r.y) - fs * 0.6;
+        for (bool moved = true; moved;) {
+            moved = false;
+            for (double u : used)
+                if (std::abs(y - u) < fs + 2) y = u + fs + 2, moved = true;
+        }
+        used.push_back(y);
+        c.text(r.label, f.right + 4, y, fs, r.color, Align::Left);
+    }
     if (!p.legend) return;
     double x = f.left;
     double y = fs * 1.25 + 12;
@@ -185,7 +195,7 @@ int legend_rows(Canvas& c, const Plot& p, double fs, double left, double width) 
 }
 
 void draw_plot(Canvas& c, const Plot& p, int width, int height) {
-    const double fs = std::clamp(height / 32.0, 11.0, 14.0);
+    const double fs = std::clamp(height / 25.0, 11.0, 15.0);
     c.rect(0, 0, width, height, kPaper);
     c.text(p.title, 10, 6, fs * 1.2, kInk, Align::Left);
     auto [x0, x1] = p.x_range ? *p.x_range : data_range(p, true);
@@ -268,9 +278,12 @@ public:
     void text(const std::string& s, double x, double y, double size, Rgb c, Align a) override {
         if (s.empty()) return;
         const char* anchor = a == Align::Left ? "start" : a == Align::Center ? "middle" : "end";
-        // The baseline sits an ascent (~0.76 em for DejaVu Sans) below the top.
-        out += "<text x=\"" + num(x) + "\" y=\"" + num(y + size * 0.76) + "\" font-size=\"" + num(size) + "\" fill=\"" +
-               hex(c) + "\" text-anchor=\"" + anchor + "\">" + xml_escape(s) + "</text>\n";
+        // Sizes here are the font's pixel height (ascent - descent), as in
+        // render/font.hpp; CSS font-size is the em, 1/1.164 of that for
+        // DejaVu Sans (2048 units per em, ascent 1901, descent -483).
+        const double ascent = metrics.ascent() * size / metrics.pixel_height();
+        out += "<text x=\"" + num(x) + "\" y=\"" + num(y + ascent) + "\" font-size=\"" + num(size / 1.164) +
+               "\" fill=\"" + hex(c) + "\" text-anchor=\"" + anchor + "\">" + xml_escape(s) + "</text>\n";
     }
     double text_width(const std::string& s, double size) override {
         return metrics.text_width(s) * size / metrics.pixel_height();

@@ -343,7 +343,7 @@ std::vector<Plot> angle_plots(const Context& c) {
         p.x_label = "time (s)";
         p.y_label = "angle (\xC2\xB0)";
         const Rgb base = series_color(f);
-        const double shades[3] = {1.0, 0.6, 1.45};
+        const double shades[3] = {1.0, 0.45, 1.55};  // the finger's colour, darker, lighter
         for (int k = 0; k < 3; ++k) {
             const int n = node(side + "Hand" + fingers[f] + std::to_string(k + 2));
             const std::string j = f == 0 ? thumb_joints[k] : finger_joints[k];
@@ -362,7 +362,9 @@ std::vector<Plot> angle_plots(const Context& c) {
     for (int a = 0; a < 3; ++a)
         w.series.push_back(angle_series(c, 2, a, std::string("wrist ") + axes[a], series_color(5 + a), false));
     w.series.push_back(angle_series(c, 1, 0, "elbow X", series_color(8), true));
-    plots.push_back(std::move(w));
+    bool measured = false;
+    for (int f = 0; f < c.angles.frames() && !measured; ++f) measured = c.angles.wrist_measured(f);
+    if (measured) plots.push_back(std::move(w));  // else the facts table says why
     return plots;
 }
 
@@ -377,11 +379,17 @@ std::string rom_section(const Context& c) {
     std::string h =
         "<h2>Range of motion</h2>\n<p class=\"sub\">Minimum, maximum and range of each joint angle over the "
         "accepted frames of the range, degrees, as in the CSV tables (X flexion, negative when bending; Y "
-        "abduction; Z deviation).</p>\n<table class=\"rom\"><tr><th>joint</th><th>axis</th><th>min</th>"
-        "<th>max</th><th>range</th></tr>\n";
-    const char* axes[3] = {"X", "Y", "Z"};
+        "abduction; Z deviation). Joints that do not move (the fixed metacarpals) are left out.</p>\n"
+        "<table class=\"rom\"><tr><th rowspan=\"2\">joint</th><th colspan=\"3\">X</th><th colspan=\"3\">Y</th>"
+        "<th colspan=\"3\">Z</th></tr>\n<tr>";
+    for (int a = 0; a < 3; ++a) h += "<th>min</th><th>max</th><th>range</th>";
+    h += "</tr>\n";
+    auto num = [](double v) { return "<td class=\"n\">" + fmt("%.1f", std::abs(v) < 0.05 ? 0.0 : v) + "</td>"; };
     for (int j = 1; j < kHandNodes; ++j) {
         if (hand_node_is_end(j)) continue;
+        std::string cells;
+        double widest = 0;
+        bool any = false;
         for (int a = 0; a < 3; ++a) {
             double lo = std::numeric_limits<double>::infinity(), hi = -lo;
             for (int f = 0; f < c.angles.frames(); ++f) {
@@ -389,15 +397,16 @@ std::string rom_section(const Context& c) {
                 const double v = c.angles.at(f, j)[a];
                 lo = std::min(lo, v), hi = std::max(hi, v);
             }
-            h += "<tr><td>" + html_escape(c.angles.joints[static_cast<std::size_t>(j)]) + "</td><td>" + axes[a] +
-                 "</td>";
-            if (!std::isfinite(lo)) {
-                h += "<td colspan=\"3\">not measured</td></tr>\n";
-                continue;
-            }
-            h += "<td class=\"n\">" + fmt("%.1f", lo) + "</td><td class=\"n\">" + fmt("%.1f", hi) +
-                 "</td><td class=\"n\">" + fmt("%.1f", hi - lo) + "</td></tr>\n";
+            if (!std::isfinite(lo)) break;
+            any = true;
+            widest = std::max(widest, hi - lo);
+            cells += num(lo) + num(hi) + num(hi - lo);
         }
+        const std::string name = html_escape(c.angles.joints[static_cast<std::size_t>(j)]);
+        if (!any)
+            h += "<tr><td>" + name + "</td><td colspan=\"9\">not measured (no arm data)</td></tr>\n";
+        else if (widest >= 0.05)
+            h += "<tr><td>" + name + "</td>" + cells + "</tr>\n";
     }
     return h + "</table>\n";
 }
