@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Lists functions longer than a limit (default 100 lines) in C++ sources.
 
-Usage: scripts/long_functions.py [--limit N] [DIR_OR_FILE ...]   (default: engine app)
+Usage: scripts/long_functions.py [--limit N] [--check] [DIR_OR_FILE ...]   (default: engine app)
 
 A heuristic brace matcher, not a parser: comments, strings and character
 literals are blanked, then every top-level `{` (outside other function
@@ -102,6 +102,8 @@ def functions(path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--limit", type=int, default=100)
+    ap.add_argument("--check", action="store_true",
+                    help="exit 1 when a function over the limit has no reason comment")
     ap.add_argument("paths", nargs="*", default=["engine", "app"])
     a = ap.parse_args()
     found = []
@@ -120,6 +122,10 @@ def main():
     for length, f, line, head, reason in found:
         print(f"{length:5d}  {f}:{line}  {head}{'' if reason else '   [no reason comment]'}")
     print(f"{len(found)} function(s) over {a.limit} lines", file=sys.stderr)
+    unexplained = sum(1 for t in found if not t[4])
+    if a.check and unexplained:
+        print(f"{unexplained} of them without a reason comment", file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":

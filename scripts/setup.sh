@@ -17,6 +17,8 @@ debs=(
   libimgui-dev libglfw3-dev libglm-dev  # editor: Dear ImGui 1.86 (core + backend sources), GLFW 3.3 window, GLM
   xvfb xauth                            # editor: the ui tests open the real window under xvfb-run
 )
+# scripts/test.sh only (ROSEMOTION_SETUP_TESTS=1): the style test's formatter.
+[ "${ROSEMOTION_SETUP_TESTS:-0}" = 1 ] && debs+=(clang-format)
 # scripts/fuzz.sh only (ROSEMOTION_SETUP_FUZZ=1): clang with libFuzzer and its sanitizer runtimes.
 [ "${ROSEMOTION_SETUP_FUZZ:-0}" = 1 ] && debs+=(clang)
 need_node=1

@@ -99,3 +99,10 @@ endforeach()
 if(TARGET test_ui)
   target_link_libraries(test_ui PRIVATE rosemotion_editor)
 endif()
+
+# House style, checked on the sources (label "style"): every C++ file follows
+# .clang-format, and no function is over 100 lines without a reason comment.
+add_test(NAME style/clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+add_test(NAME style/long-functions COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/long_functions.py --check
+  ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/app)
+set_tests_properties(style/clang-format style/long-functions PROPERTIES LABELS style TIMEOUT 120)
