@@ -149,10 +149,10 @@ TEST_CASE("fidelity bases: frame-by-frame parsing (live) rebuilds the same bases
         REQUIRE(live->rows(side) == whole->rows(side));
         for (int r = 0; r < live->rows(side); ++r) {
             bool eq = true;
-            for (int n = 0; n < kHandNodes; ++n)
+            const auto a = live->bases(side, r), b = whole->bases(side, r);
+            for (std::size_t n = 0; n < kHandNodes; ++n)
                 for (int i = 0; i < 3; ++i)
-                    for (int k = 0; k < 3; ++k)
-                        eq = eq && live->bases(side, r)[n][i][k] == whole->bases(side, r)[n][i][k];
+                    for (int k = 0; k < 3; ++k) eq = eq && a[n][i][k] == b[n][i][k];
             same += eq;
             ++rows;
         }

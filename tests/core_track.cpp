@@ -77,8 +77,9 @@ void check_same_cache(const TrackCache& a, const TrackCache& b) {
         for (int r = 0; r < a.rows(side); ++r) {
             CHECK(a.source_frame(side, r) == b.source_frame(side, r));
             CHECK(a.has_arm(side, r) == b.has_arm(side, r));
-            CHECK(same_bits(a.bases(side, r), b.bases(side, r), sizeof(Mat3) * kHandNodes));
-            CHECK(same_bits(a.positions(side, r), b.positions(side, r), sizeof(Vec3) * kHandNodes));
+            CHECK(same_bits(a.bases(side, r).data(), b.bases(side, r).data(), sizeof(Mat3) * kHandNodes));
+            CHECK(same_bits(a.positions(side, r).data(), b.positions(side, r).data(), sizeof(Vec3) * kHandNodes));
+            CHECK(a.elbow(side, r) == b.elbow(side, r));
         }
     }
 }
@@ -160,20 +161,32 @@ TEST_CASE("track cache: pushing frame by frame equals the batch build, bit for b
     for (auto precision : {FrameStore::Precision::Double, FrameStore::Precision::Float}) {
         Take copy = take;
         auto store = FrameStore::from_take(std::move(copy), precision);
-        auto batch = TrackCache::build(*store);
+        auto batch = TrackCache::build(store);
         auto pushed = TrackCache::create(store->info().source);
         for (int f = 0; f < store->frames(); ++f) pushed->push(*store, f);
         check_same_cache(*batch, *pushed);
         auto pushed_frames = TrackCache::create();
         for (int f = 0; f < store->frames(); ++f) pushed_frames->push(store->frame(f));
         check_same_cache(*batch, *pushed_frames);
+        // A Float store is referenced, its rows decoded when read (a few
+        // bytes a row); a Double store's rows are owned (27 bases and
+        // positions a row).
+        const std::size_t rows = static_cast<std::size_t>(batch->rows(HandType::Left) + batch->rows(HandType::Right));
+        CHECK(batch->referenced() == (precision == FrameStore::Precision::Float));
+        CHECK(!pushed->referenced());
+        if (batch->referenced()) {
+            CHECK(batch->memory_bytes() < rows * 64);
+            CHECK_THROWS_AS(batch->push(store->frame(0)), std::logic_error);
+        } else {
+            CHECK(batch->memory_bytes() >= rows * kHandNodes * (sizeof(Mat3) + sizeof(Vec3)));
+        }
         CHECK(batch->rows(HandType::Right) == store->frames() - 1);
         CHECK(batch->rows(HandType::Left) > 0);
         CHECK(batch->rows(HandType::Left) < batch->rows(HandType::Right));
     }
     // From the take itself (no store): the same cache as from a double store.
     Take copy = take;
-    check_same_cache(*TrackCache::build(take), *TrackCache::build(*FrameStore::from_take(std::move(copy))));
+    check_same_cache(*TrackCache::build(take), *TrackCache::build(FrameStore::from_take(std::move(copy))));
 }
 
 TEST_CASE("track cache: node positions read straight from a store equal the cache's, both precisions") {
@@ -181,7 +194,7 @@ TEST_CASE("track cache: node positions read straight from a store equal the cach
     for (auto precision : {FrameStore::Precision::Double, FrameStore::Precision::Float}) {
         Take copy = take;
         auto store = FrameStore::from_take(std::move(copy), precision);
-        auto cache = TrackCache::build(*store);
+        auto cache = TrackCache::build(store);
         int compared = 0;
         for (int f = 0; f < store->frames(); ++f)
             for (HandType side : {HandType::Left, HandType::Right}) {
@@ -189,7 +202,7 @@ TEST_CASE("track cache: node positions read straight from a store equal the cach
                 if (h < 0) continue;
                 Vec3 pos[kHandNodes];
                 hand_node_positions(*store, f, h, pos);
-                CHECK(same_bits(pos, cache->positions(side, cache->row_of(side, f)), sizeof pos));
+                CHECK(same_bits(pos, cache->positions(side, cache->row_of(side, f)).data(), sizeof pos));
                 ++compared;
             }
         CHECK(compared == cache->rows(HandType::Left) + cache->rows(HandType::Right));

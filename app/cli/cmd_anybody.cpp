@@ -2,8 +2,8 @@
 // AnyBody Modeling System: `cut` (docs/anyscript.md 8, frame range), `run`
 // (docs/anyscript.md 9: files, nStep, macro, AnyBodyCon as a child process) and
 // `results` (console logs, output files, .anydata.h5).
+#include "anybody/interpolation_files.hpp"
 #include "commands.hpp"
-#include "interpolation.hpp"
 
 #include "anybody/anybody_results.hpp"
 #include "anybody/anybody_run.hpp"
@@ -162,6 +162,7 @@ int place_interpolation_files(const RunArgs& a, const RunPlan& p) {
         InterpolationRequest q =
             interpolation_request(a.from, *mode, a.reference_given, a.hand, a.fps, p.first, p.last, a.range);
         q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
+        q.on_note = [](const std::string& n) { std::fprintf(stderr, "%s\n", n.c_str()); };
         InterpolationSet set = make_interpolation_files(q);
         files = std::move(set.files);
         files_said = a.from + ": " + set.summary + ", " + set.reference + " reference";

@@ -316,7 +316,7 @@ void bench_pipeline(const Take& take, const std::string& path) {
         t_open * 1e3, store->memory_bytes() / 1e6, 6 * t_open, 6 * store->memory_bytes() / 1e6,
         met(6 * t_open <= 1 && 6 * store->memory_bytes() / 1e6 <= 600));
     std::shared_ptr<TrackCache> cache;
-    const double t_cache = best_of(3, [&] { cache = TrackCache::build(*store); });
+    const double t_cache = best_of(3, [&] { cache = TrackCache::build(store); });
     std::printf("  FrameStore -> TrackCache     %8.1f ms, %6.1f MB held (%.2f us a frame)\n", t_cache * 1e3,
                 cache->memory_bytes() / 1e6, t_cache * 1e6 / kLongFrames);
     const std::vector<int> all = all_source_frames(store->frames());
@@ -352,7 +352,7 @@ void bench_pipeline(const Take& take, const std::string& path) {
         double c0 = now_s();
         auto s = read_frame_store(path);
         double c1 = now_s();
-        auto c = TrackCache::build(*s);
+        auto c = TrackCache::build(s);
         s.reset();
         double c2 = now_s();
         SolveResult r = solve(*c, all, SolveOptions{});

@@ -1,8 +1,8 @@
+#include "anybody/interpolation_files.hpp"
 #include "commands.hpp"
 #include "formats/bvh/bvh_export.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/input.hpp"
-#include "interpolation.hpp"
 
 #include "edit/edit_input.hpp"
 #include "formats/anyscript/anyscript_cut.hpp"
@@ -153,6 +153,7 @@ std::optional<OutKind> out_kind_of(const ConvertArgs& a) {
 int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int last, std::optional<OpenedEdit>& edit) {
     InterpolationRequest q = interpolation_request(a.in, mode, a.reference_given, a.hand, a.fps, first, last, a.range);
     q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
+    q.on_note = [](const std::string& n) { std::fprintf(stderr, "%s\n", n.c_str()); };
     if (edit) {
         q.store = edit->store;
         q.source_frames = edit->clip_frames;
@@ -208,11 +209,12 @@ int convert_bvh_input(const ConvertArgs& a, OutKind out_kind, const BvhReadResul
 int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const FrameStore> store,
                    std::vector<int> frames, const SolveOptions& opt) {
     for (auto& w : store->info().warnings) std::fprintf(stderr, "note: %s\n", w.c_str());
-    // Peak memory (goal: <= 300 MB for a 10-minute 120 Hz take to BVH): the
-    // store is released once the cache is built; the BVH is streamed from
-    // the solve (no Motion, no whole text); a CSV's table replaces the solve
-    // before its text is built.
-    auto cache = TrackCache::build(*store);
+    // Peak memory (goal: <= 300 MB for a 10-minute 120 Hz take to BVH): a
+    // take's float store is referenced by the cache (no second copy of the
+    // nodes), a recording's double store is released once its cache is
+    // built; the BVH is streamed from the solve (no Motion, no whole text);
+    // a CSV's table replaces the solve before its text is built.
+    auto cache = TrackCache::build(store);
     if (frames.empty()) frames = all_source_frames(store->frames());
     store.reset();  // the cache holds what the solve and the exporters need
     SolveResult r = solve(*cache, frames, opt);

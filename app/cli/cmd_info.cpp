@@ -1,5 +1,7 @@
 #include "commands.hpp"
 #include "formats/input.hpp"
+#include "formats/take/take_file.hpp"
+#include "model/frame_store.hpp"
 
 #include "edit/edit_input.hpp"
 #include "render/animation.hpp"
@@ -130,75 +132,91 @@ int run_info_edit(const std::string& path) {
     return 0;
 }
 
-int run_info(const std::string& path) {
-    if (file_is_edit(path)) return run_info_edit(path);
-    LoadedInput in = load_input(path);
-    if (in.kind == InputKind::Bvh) {
-        const Motion& m = in.bvh->motion;
-        int joints = 0, ends = 0;
-        for (auto& j : m.skeleton.joints) (j.end_site ? ends : joints)++;
-        std::printf("file:       %s\n", path.c_str());
-        std::printf("format:     BVH\n");
-        std::printf("frames:     %d\n", m.frames);
-        std::printf("duration:   %.6f s\n", m.frames > 1 ? (m.frames - 1) * m.frame_time_s : 0.0);
-        std::printf("frame rate: %.6g fps (Frame Time %.9g s)\n", m.frame_time_s > 0 ? 1.0 / m.frame_time_s : 0.0,
-                    m.frame_time_s);
-        std::printf("joints:     %d joints + %d end sites, %d channels, root %s\n", joints, ends,
-                    m.skeleton.channel_count(), m.skeleton.joints.empty() ? "-" : m.skeleton.joints[0].name.c_str());
-        std::printf("hands:      %s\n", describe_bvh_hands(m.skeleton).c_str());
-        for (auto& w : in.bvh->warnings) std::printf("warning:    %s\n", w.c_str());
-        return 0;
-    }
-    const Take& t = *in.take;
+int print_bvh_info(const std::string& path, const BvhReadResult& bvh) {
+    const Motion& m = bvh.motion;
+    int joints = 0, ends = 0;
+    for (auto& j : m.skeleton.joints) (j.end_site ? ends : joints)++;
+    std::printf("file:       %s\n", path.c_str());
+    std::printf("format:     BVH\n");
+    std::printf("frames:     %d\n", m.frames);
+    std::printf("duration:   %.6f s\n", m.frames > 1 ? (m.frames - 1) * m.frame_time_s : 0.0);
+    std::printf("frame rate: %.6g fps (Frame Time %.9g s)\n", m.frame_time_s > 0 ? 1.0 / m.frame_time_s : 0.0,
+                m.frame_time_s);
+    std::printf("joints:     %d joints + %d end sites, %d channels, root %s\n", joints, ends,
+                m.skeleton.channel_count(), m.skeleton.joints.empty() ? "-" : m.skeleton.joints[0].name.c_str());
+    std::printf("hands:      %s\n", describe_bvh_hands(m.skeleton).c_str());
+    for (auto& w : bvh.warnings) std::printf("warning:    %s\n", w.c_str());
+    return 0;
+}
+
+// What a take file's own chunks say: metadata, how it stopped, events, recovery.
+void print_take_file_info(const TakeFileContents& tf) {
+    const TakeMetadata& m = tf.metadata;
+    std::printf("recorded:   %s from %s%s%s\n", m.start_time.empty() ? "?" : m.start_time.c_str(), m.source.c_str(),
+                m.host.empty() ? "" : " on ", m.host.c_str());
+    std::printf("settings:   hand %s, %s\n", m.hand.c_str(),
+                m.fps_setting > 0 ? ("fps " + std::to_string(m.fps_setting)).c_str() : "every frame kept");
+    if (tf.end)
+        std::printf("stopped:    %s (%lld frames from the source, %lld recorded, %lld dropped)\n",
+                    tf.end->stop_reason.c_str(), static_cast<long long>(tf.end->frames_from_source),
+                    static_cast<long long>(tf.end->frames_recorded), static_cast<long long>(tf.end->frames_dropped));
+    std::printf("take file:  %s\n", tf.recovery.summary().c_str());
+    if (!tf.events.empty())
+        std::printf("events:     %zu (first: %s)\n", tf.events.size(), tf.events.front().text.c_str());
+}
+
+// A recording or take, from its frame store (a take's records are counted
+// as they are stored, never decoded into Frames).
+int print_frames_info(const std::string& path, const FrameStore& st, const TakeFileContents* take_file) {
     std::size_t with_hands = 0, right = 0, left = 0, two = 0;
     std::set<std::int64_t> ids;
-    for (auto& f : t.frames) {
-        if (!f.hands.empty()) ++with_hands;
+    const int frames = st.frames();
+    for (int f = 0; f < frames; ++f) {
+        const int n = st.hand_count(f);
+        if (n > 0) ++with_hands;
         bool r = false, l = false;
-        for (auto& h : f.hands) {
-            (h.type == HandType::Right ? r : l) = true;
-            ids.insert(h.id);
+        for (int h = 0; h < n; ++h) {
+            (st.hand_type(f, h) == HandType::Right ? r : l) = true;
+            ids.insert(st.hand_id(f, h));
         }
         right += r;
         left += l;
-        two += f.hands.size() >= 2;
+        two += n >= 2;
     }
-    double dur = t.duration_s();
+    const TakeInfo& info = st.info();
+    const double dur = st.duration_s();
     std::printf("file:       %s\n", path.c_str());
-    std::printf("format:     %s\n", t.info.format.c_str());
-    if (!t.info.device.empty()) std::printf("device:     %s\n", t.info.device.c_str());
-    std::printf("frames:     %zu (%zu with hands)\n", t.frames.size(), with_hands);
+    std::printf("format:     %s\n", info.format.c_str());
+    if (!info.device.empty()) std::printf("device:     %s\n", info.device.c_str());
+    std::printf("frames:     %d (%zu with hands)\n", frames, with_hands);
     std::printf("duration:   %.6f s\n", dur);
-    std::printf("frame rate: %.3f fps measured", dur > 0 ? (t.frames.size() - 1) / dur : 0.0);
-    if (t.info.declared_frame_rate > 0) std::printf(", %.3g declared", t.info.declared_frame_rate);
+    std::printf("frame rate: %.3f fps measured", dur > 0 ? (frames - 1) / dur : 0.0);
+    if (info.declared_frame_rate > 0) std::printf(", %.3g declared", info.declared_frame_rate);
     std::printf("\n");
     std::printf("hands:      right in %zu frames, left in %zu, both in %zu; %zu hand ids\n", right, left, two,
                 ids.size());
     std::printf("joints:     %d-node hand skeleton per hand (%s)\n", kHandNodes,
                 right ? "Leap_Root, RightElbow, RightHand, ..." : "Leap_Root, LeftElbow, LeftHand, ...");
-    if (in.take_file) {
-        const TakeFileContents& tf = *in.take_file;
-        const TakeMetadata& m = tf.metadata;
-        std::printf("recorded:   %s from %s%s%s\n", m.start_time.empty() ? "?" : m.start_time.c_str(), m.source.c_str(),
-                    m.host.empty() ? "" : " on ", m.host.c_str());
-        std::printf("settings:   hand %s, %s\n", m.hand.c_str(),
-                    m.fps_setting > 0 ? ("fps " + std::to_string(m.fps_setting)).c_str() : "every frame kept");
-        if (tf.end)
-            std::printf("stopped:    %s (%lld frames from the source, %lld recorded, %lld dropped)\n",
-                        tf.end->stop_reason.c_str(), static_cast<long long>(tf.end->frames_from_source),
-                        static_cast<long long>(tf.end->frames_recorded),
-                        static_cast<long long>(tf.end->frames_dropped));
-        std::printf("take file:  %s\n", tf.recovery.summary().c_str());
-        if (!tf.events.empty())
-            std::printf("events:     %zu (first: %s)\n", tf.events.size(), tf.events.front().text.c_str());
-    }
-    std::printf("bases:      %s\n", t.info.bases_reconstructed
-                                        ? "reconstructed from joint positions (hinge-axis method)"
-                                        : "from the recording");
+    if (take_file) print_take_file_info(*take_file);
+    std::printf("bases:      %s\n", info.bases_reconstructed ? "reconstructed from joint positions (hinge-axis method)"
+                                                             : "from the recording");
     std::printf("arm:        %s\n",
-                t.info.arm_estimated ? "estimated (no arm data in the recording)" : "from the recording");
-    for (auto& w : t.info.warnings) std::printf("warning:    %s\n", w.c_str());
+                info.arm_estimated ? "estimated (no arm data in the recording)" : "from the recording");
+    for (auto& w : info.warnings) std::printf("warning:    %s\n", w.c_str());
     return 0;
+}
+
+int run_info(const std::string& path) {
+    if (file_is_edit(path)) return run_info_edit(path);
+    if (file_is_take(path)) {
+        TakeFileContents tf;
+        auto store = read_take_file_store(path, &tf);
+        return print_frames_info(path, *store, &tf);
+    }
+    LoadedInput in = load_input(path);
+    if (in.kind == InputKind::Bvh) return print_bvh_info(path, *in.bvh);
+    auto store = FrameStore::from_take(std::move(*in.take));
+    return print_frames_info(path, *store, nullptr);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ constexpr int kSlots = kHandNodes * 3;
 
 AngleModel::AngleModel(std::string path, std::shared_ptr<const FrameStore> store)
     : path_(std::move(path)), store_(std::move(store)) {
-    if (store_) cache_ = TrackCache::build(*store_);
+    if (store_) cache_ = TrackCache::build(store_);
 }
 
 void AngleModel::set_reference(ReferenceMode mode) {

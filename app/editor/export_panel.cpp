@@ -1,5 +1,6 @@
 #include "editor/export_panel.hpp"
 
+#include "anybody/interpolation_files.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/csv/angles_csv.hpp"
@@ -101,6 +102,29 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
         progress = 1.0f;
         return;
     }
+    if (q.format == ExportFormat::AnyBody) {
+        // The command line's own path (anybody/interpolation_files.hpp): the
+        // same solve, header, notes and files as `convert --to anybody` of
+        // the edit, from the model's store and cache.
+        InterpolationRequest iq;
+        iq.in = model.path();
+        iq.reference = q.options.reference;
+        iq.hand = q.options.hand;
+        iq.fps = q.options.fps;
+        iq.store = model.store();
+        iq.cache = model.cache();
+        iq.source_frames = q.clip_frames.empty() ? q.source_frames : q.clip_frames;
+        iq.list_in = q.options.list_in;
+        iq.list_out = q.options.list_out;
+        iq.arm = q.arm;
+        const InterpolationSet set = make_interpolation_files(iq);
+        progress = 0.7f;
+        if (cancel) return;
+        std::filesystem::create_directories(q.out);
+        write_files_together(q.out, set.files);
+        progress = 1.0f;
+        return;
+    }
     // The same solve as `rosemotion convert` (cmd_convert.cpp).
     SolveResult r = solve(*model.cache(), q.clip_frames.empty() ? q.source_frames : q.clip_frames, q.options);
     progress = 0.5f;
@@ -124,25 +148,8 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
             }
             break;
         }
-        case ExportFormat::AnyBody: {
-            // As the command line: the header names the source, the reference and the notes.
-            InterpolationHeader h;
-            h.source = model.path();
-            h.reference = to_string(q.options.reference);
-            add_solve_notes(h, r.track.arm_estimated, q.arm,
-                            model.store() && model.store()->info().bases_reconstructed);
-            std::vector<NamedText> files;
-            try {
-                files = format_interpolation_files(angles_of(r, q.arm), r.skeleton, h);
-            } catch (const std::invalid_argument& e) {
-                throw InputError(model.path(), e.what());
-            }
-            progress = 0.7f;
-            if (cancel) return;
-            std::filesystem::create_directories(q.out);
-            write_files_together(q.out, files);
-            break;
-        }
+        case ExportFormat::AnyBody:
+            break;  // handled above
         case ExportFormat::Png:
         case ExportFormat::Take:
         case ExportFormat::Series:

@@ -86,8 +86,10 @@ LoadedInput load_input(const std::string& path) {
 
 // Declared in formats/take/take_file.hpp: the frames of a take or a Leap
 // recording for the solver, the renderer and the editor, by the same rule.
-std::shared_ptr<const FrameStore> read_frame_store(const std::string& path) {
-    if (sniff_input(read_head(path, 4096), path) == InputKind::Take) return read_take_file_store(path);
+std::shared_ptr<const FrameStore> read_frame_store(const std::string& path, TakeFileContents* contents, bool* is_take) {
+    const bool take = sniff_input(read_head(path, 4096), path) == InputKind::Take;
+    if (is_take) *is_take = take;
+    if (take) return read_take_file_store(path, contents);
     LoadedInput in = load_input(path);
     if (!in.take) throw InputError(path, "is a BVH file; a Leap recording or a take is needed here");
     return FrameStore::from_take(std::move(*in.take), FrameStore::Precision::Double);

@@ -105,10 +105,11 @@ Vec3 hinge_axis(const Vec3 u[4], Vec3 reference, const Vec3* previous) {
 
 }  // namespace
 
-Mat3 palm_basis(const Hand& hand) {
-    const Vec3 n = hand.palm.normal, d = hand.palm.direction;
+Mat3 palm_basis(const Hand& hand) { return palm_basis(hand.palm.normal, hand.palm.direction, hand.type); }
+
+Mat3 palm_basis(Vec3 n, Vec3 d, HandType type) {
     const Vec3 nxd = cross(n, d);
-    const Vec3 x = hand.type == HandType::Right ? nxd : -nxd;
+    const Vec3 x = type == HandType::Right ? nxd : -nxd;
     return Mat3::from_columns(x, -n, -d);
 }
 

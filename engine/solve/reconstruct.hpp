@@ -28,5 +28,7 @@ void reconstruct_bone_bases(Hand& hand, ReconstructHistory* history = nullptr);
 
 /// The legacy hand (palm) basis: x = +-(n x d) toward the pinky, y = -n, z = -d.
 Mat3 palm_basis(const Hand& hand);
+/// The same from the palm normal and direction of a hand of side `type`.
+Mat3 palm_basis(Vec3 normal, Vec3 direction, HandType type);
 
 }  // namespace rosemotion

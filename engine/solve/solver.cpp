@@ -258,7 +258,8 @@ void solve_angles_range(const HandTrack& track, const double* a, std::size_t beg
     for (std::size_t f0 = begin; f0 < end; f0 += kBlockFrames) {
         const int nf = static_cast<int>(std::min<std::size_t>(kBlockFrames, end - f0));
         for (int bf = 0; bf < nf; ++bf) {
-            const Mat3* B = track.bases.data(f0 + static_cast<std::size_t>(bf));
+            Mat3 B[kHandNodes];  // decoded (a referenced cache) or copied: the 27 bases of the frame
+            track.bases.copy(f0 + static_cast<std::size_t>(bf), B);
             for (int j = 0; j < nj; ++j) {
                 const int n = kJoints.nodes[j];
                 const double* bn = &B[n].m[0][0];

@@ -58,6 +58,26 @@ void node_positions(const Joints& j, bool left, Vec3* pos) {
     }
 }
 
+// The bases of the node rule from a packed record: what hand_nodes gives for
+// decode_hand(r), bit for bit (the same quaternion decoding, the same palm
+// basis from the same float32 normal and direction).
+void record_node_bases(const TakeHandRecord& r, Mat3* bases) {
+    const bool left = r.type == 0;
+    auto B = [&](const Mat3& m) { return left ? mirror_x(m) : m; };
+    auto Q = [&](const float q[4], int bit) {
+        return B(quat_to_legacy_basis(q[0], q[1], q[2], q[3], (r.mirrored >> bit) & 1));
+    };
+    bases[0] = Mat3::identity();
+    bases[1] = (r.flags & 2) != 0 ? Q(r.arm_rotation, 20) : Mat3::identity();
+    const Vec3 n{r.palm_normal[0], r.palm_normal[1], r.palm_normal[2]};
+    const Vec3 d{r.palm_direction[0], r.palm_direction[1], r.palm_direction[2]};
+    bases[2] = B(palm_basis(n, d, left ? HandType::Left : HandType::Right));
+    for (int node = 3; node < kHandNodes; ++node) {
+        const int s = hand_node_source(node);
+        bases[node] = s <= -100 ? Mat3::identity() : Q(r.digits[s / 4].rotations[s % 4], s);
+    }
+}
+
 }  // namespace
 
 void hand_nodes(const Hand& hand, Mat3* bases, Vec3* pos) {
@@ -135,6 +155,7 @@ void TrackCache::add_row(HandType side, const Hand& hand) {
 }
 
 void TrackCache::push(const Frame& frame) {
+    if (store_) throw std::logic_error("TrackCache::push: a cache referencing a store takes no pushes");
     reserve_for_one_more(timestamps_us_, 1);
     for (Side& s : sides_) reserve_for_one_more(s.row_of_frame, 1);
     timestamps_us_.push_back(frame.timestamp_us);
@@ -148,6 +169,7 @@ void TrackCache::push(const Frame& frame) {
 }
 
 void TrackCache::push(const FrameStore& store, int f) {
+    if (store_) throw std::logic_error("TrackCache::push: a cache referencing a store takes no pushes");
     if (f != frames()) throw std::invalid_argument("TrackCache::push: frames must be pushed in order");
     reserve_for_one_more(timestamps_us_, 1);
     for (Side& s : sides_) reserve_for_one_more(s.row_of_frame, 1);
@@ -159,15 +181,38 @@ void TrackCache::push(const FrameStore& store, int f) {
     }
 }
 
-std::shared_ptr<TrackCache> TrackCache::build(const FrameStore& store) {
-    auto c = create(store.info().source, store.info().declared_frame_rate);
-    c->reserve(static_cast<std::size_t>(store.frames()));
+std::shared_ptr<TrackCache> TrackCache::build(std::shared_ptr<const FrameStore> store) {
+    auto c = create(store->info().source, store->info().declared_frame_rate);
+    const int frames = store->frames();
+    c->reserve(static_cast<std::size_t>(frames));
     // Rows per side known up front: one allocation per array.
     std::size_t rows[2] = {0, 0};
-    for (int f = 0; f < store.frames(); ++f)
-        for (HandType side : {HandType::Left, HandType::Right}) rows[index(side)] += store.has_hand(f, side);
-    c->reserve_rows(rows);
-    for (int f = 0; f < store.frames(); ++f) c->push(store, f);
+    for (int f = 0; f < frames; ++f)
+        for (HandType side : {HandType::Left, HandType::Right}) rows[index(side)] += store->has_hand(f, side);
+    if (store->precision() != FrameStore::Precision::Float) {
+        c->reserve_rows(rows);
+        for (int f = 0; f < frames; ++f) c->push(*store, f);
+        return c;
+    }
+    // Referenced form: a row is its frame and hand index; nothing decoded.
+    for (std::size_t i = 0; i < 2; ++i) {
+        c->sides_[i].source_frame.reserve(rows[i]);
+        c->sides_[i].has_arm.reserve(rows[i]);
+        c->sides_[i].hand.reserve(rows[i]);
+    }
+    for (int f = 0; f < frames; ++f) {
+        c->timestamps_us_.push_back(store->timestamp_us(f));
+        for (HandType side : {HandType::Left, HandType::Right}) {
+            Side& s = c->sides_[index(side)];
+            const int h = store->find_hand(f, side);
+            s.row_of_frame.push_back(h < 0 ? -1 : static_cast<int>(s.source_frame.size()));
+            if (h < 0) continue;
+            s.source_frame.push_back(f);
+            s.has_arm.push_back(store->hand_has_arm(f, h) ? 1 : 0);
+            s.hand.push_back(static_cast<std::uint8_t>(h));
+        }
+    }
+    c->store_ = std::move(store);
     return c;
 }
 
@@ -184,11 +229,46 @@ std::shared_ptr<TrackCache> TrackCache::build(const Take& take) {
     return c;
 }
 
-std::array<Vec3, kHandNodes> TrackCache::world_positions(HandType side, int row, int hold_row) const {
+void TrackCache::node_bases(HandType side, int row, Mat3* out) const {
+    const Side& s = sides_[index(side)];
+    const auto r = static_cast<std::size_t>(row);
+    if (store_) {
+        record_node_bases(*store_->record(s.source_frame[r], s.hand[r]), out);
+        return;
+    }
+    std::copy_n(s.bases.data() + r * kHandNodes, kHandNodes, out);
+}
+
+void TrackCache::node_positions(HandType side, int row, Vec3* out) const {
+    const Side& s = sides_[index(side)];
+    const auto r = static_cast<std::size_t>(row);
+    if (store_) {
+        hand_node_positions(*store_, s.source_frame[r], s.hand[r], out);
+        return;
+    }
+    std::copy_n(s.positions.data() + r * kHandNodes, kHandNodes, out);
+}
+
+std::array<Mat3, kHandNodes> TrackCache::bases(HandType side, int row) const {
+    std::array<Mat3, kHandNodes> out;
+    node_bases(side, row, out.data());
+    return out;
+}
+
+std::array<Vec3, kHandNodes> TrackCache::positions(HandType side, int row) const {
     std::array<Vec3, kHandNodes> out;
-    const Vec3* p = positions(side, row);
-    for (int n = 0; n < kHandNodes; ++n) out[static_cast<std::size_t>(n)] = p[n];
-    if (!has_arm(side, row)) out[1] = positions(side, hold_row)[1];
+    node_positions(side, row, out.data());
+    return out;
+}
+
+Vec3 TrackCache::elbow(HandType side, int row) const {
+    if (store_) return positions(side, row)[1];
+    return sides_[index(side)].positions[static_cast<std::size_t>(row) * kHandNodes + 1];
+}
+
+std::array<Vec3, kHandNodes> TrackCache::world_positions(HandType side, int row, int hold_row) const {
+    std::array<Vec3, kHandNodes> out = positions(side, row);
+    if (!has_arm(side, row)) out[1] = elbow(side, hold_row);
     if (side == HandType::Left)
         for (auto& v : out) v = mirror_x(v);
     return out;
@@ -198,38 +278,28 @@ std::size_t TrackCache::memory_bytes() const {
     std::size_t n = timestamps_us_.capacity() * sizeof(std::int64_t);
     for (const Side& s : sides_)
         n += (s.row_of_frame.capacity() + s.source_frame.capacity()) * sizeof(int) + s.has_arm.capacity() +
-             s.bases.capacity() * sizeof(Mat3) + s.positions.capacity() * sizeof(Vec3);
+             s.hand.capacity() + s.bases.capacity() * sizeof(Mat3) + s.positions.capacity() * sizeof(Vec3);
     return n;
 }
 
 // ---- the view --------------------------------------------------------------------
 
-const Mat3* TrackBases::data(std::size_t f) const { return rows_->cache->bases(rows_->side, rows_->rows[f]); }
+void TrackBases::copy(std::size_t f, Mat3* out) const { rows_->cache->node_bases(rows_->side, rows_->rows[f], out); }
 
 std::array<Mat3, kHandNodes> TrackBases::operator[](std::size_t f) const {
-    std::array<Mat3, kHandNodes> out;
-    const Mat3* b = data(f);
-    for (int n = 0; n < kHandNodes; ++n) out[static_cast<std::size_t>(n)] = b[n];
-    return out;
+    return rows_->cache->bases(rows_->side, rows_->rows[f]);
 }
 
-std::array<Mat3, kHandNodes> TrackBases::anchor() const {
-    std::array<Mat3, kHandNodes> out;
-    const Mat3* b = rows_->cache->bases(rows_->side, rows_->anchor_row);
-    for (int n = 0; n < kHandNodes; ++n) out[static_cast<std::size_t>(n)] = b[n];
-    return out;
-}
+std::array<Mat3, kHandNodes> TrackBases::anchor() const { return rows_->cache->bases(rows_->side, rows_->anchor_row); }
 
 std::array<Vec3, kHandNodes> TrackPositions::operator[](std::size_t f) const {
     const HandTrackRows& r = *rows_;
-    std::array<Vec3, kHandNodes> out;
-    const Vec3* p = r.cache->positions(r.side, r.rows[f]);
-    for (int n = 0; n < kHandNodes; ++n) out[static_cast<std::size_t>(n)] = p[n];
+    std::array<Vec3, kHandNodes> out = r.cache->positions(r.side, r.rows[f]);
     if (!r.cache->has_arm(r.side, r.rows[f])) {
         if (r.arm_from.empty()) {
             out[1] = r.held_elbow;
         } else {  // the last tracked forearm, from this frame's wrist
-            const Vec3* q = r.cache->positions(r.side, r.arm_from[f]);
+            const auto q = r.cache->positions(r.side, r.arm_from[f]);
             out[1] = out[2] + (q[1] - q[2]);
         }
     }
@@ -237,11 +307,7 @@ std::array<Vec3, kHandNodes> TrackPositions::operator[](std::size_t f) const {
 }
 
 std::array<Vec3, kHandNodes> TrackPositions::anchor() const {
-    const HandTrackRows& r = *rows_;
-    std::array<Vec3, kHandNodes> out;
-    const Vec3* p = r.cache->positions(r.side, r.anchor_row);
-    for (int n = 0; n < kHandNodes; ++n) out[static_cast<std::size_t>(n)] = p[n];
-    return out;
+    return rows_->cache->positions(rows_->side, rows_->anchor_row);
 }
 
 HandTrack make_hand_track(std::shared_ptr<const TrackCache> cache, HandType side, std::vector<int> rows,
@@ -263,7 +329,7 @@ HandTrack make_hand_track(std::shared_ptr<const TrackCache> cache, HandType side
     // is held; after a first frame with arm data, an arm-less frame keeps the
     // last tracked forearm vector.
     if (anchor_row >= 0 && !cache->has_arm(side, anchor_row)) {
-        r->held_elbow = cache->positions(side, anchor_row)[1];
+        r->held_elbow = cache->elbow(side, anchor_row);
     } else if (anchor_row >= 0 && t.arm_estimated) {
         r->arm_from.resize(rows.size());
         int last = anchor_row;

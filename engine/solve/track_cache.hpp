@@ -15,12 +15,21 @@
 // that hold, so the cache does not depend on where a clip starts.
 //
 // Rows: per side, one row per source frame holding that side's first hand
-// with fingers (docs/angles.md 5.1), in source order. Layout per row, all
-// double (the values the angle kernel reads, bit for bit those of the old
-// per-solve walk): 27 Mat3 bases (1,944 B) and 27 Vec3 positions (648 B),
-// in two contiguous arrays; plus source frame, timestamp and has-arm flag.
-// About 2.6 kB per row: 187 MB for a 10-minute 120 Hz one-hand take.
-// Positions are mm, Leap world frame, mirrored for a left hand.
+// with fingers (docs/angles.md 5.1), in source order. Two storage forms, the
+// same values bit for bit (the values the angle kernel reads, those of the
+// old per-solve walk):
+//   - referenced (a cache built from a Float FrameStore, the form of .take
+//     files and so of every long take): a row is the index of its hand in
+//     its source frame, 1 byte; the 27 bases and positions are decoded from
+//     the store's packed record when read (bases from the float32
+//     quaternions exactly as decode_hand does, positions from the float32
+//     joints). The cache keeps the store alive. About 14 bytes per row: 6 MB
+//     for a 1-hour 120 Hz one-hand take, against 1.1 GB in the owned form.
+//   - owned (Double stores, takes, live pushes): per row 27 Mat3 bases
+//     (1,944 B) and 27 Vec3 positions (648 B), double, in two contiguous
+//     arrays; about 2.6 kB per row.
+// Each row also holds its source frame and has-arm flag. Positions are mm,
+// Leap world frame, mirrored for a left hand.
 //
 // Threads: const members may be called from any number of threads; push()
 // must not run while another thread reads (its arrays may reallocate).
@@ -54,15 +63,20 @@ public:
     explicit TrackCache(Private) {}
     /// An empty cache to push() frames into (live capture).
     static std::shared_ptr<TrackCache> create(std::string source = {}, double declared_frame_rate = 0);
-    /// Batch: every frame of a store / a take (the take is not copied).
-    static std::shared_ptr<TrackCache> build(const FrameStore& store);
+    /// Batch: every frame of a store / a take (the take is not copied). A
+    /// Float store is referenced (kept alive by the cache, nothing decoded
+    /// up front); a Double store's nodes are computed into owned rows.
+    static std::shared_ptr<TrackCache> build(std::shared_ptr<const FrameStore> store);
     static std::shared_ptr<TrackCache> build(const Take& take);
 
     /// Appends the next source frame (index frames()); its hands are read,
-    /// nothing of the frame is kept.
+    /// nothing of the frame is kept. Owned caches only (std::logic_error on
+    /// a referenced one).
     void push(const Frame& frame);
-    /// Appends frame f of a store (f must be frames()).
+    /// Appends frame f of a store (f must be frames()), into owned rows.
     void push(const FrameStore& store, int f);
+    /// True when rows are decoded from a referenced Float store.
+    bool referenced() const { return store_ != nullptr; }
 
     /// Source frames seen so far (with or without hands).
     int frames() const { return static_cast<int>(timestamps_us_.size()); }
@@ -84,16 +98,18 @@ public:
         return sides_[index(side)].has_arm[static_cast<std::size_t>(row)] != 0;
     }
     /// The 27 bases / positions of a row (mirrored for Left; the elbow of an
-    /// arm-less row is its own estimate, see the file comment).
-    const Mat3* bases(HandType side, int row) const {
-        return sides_[index(side)].bases.data() + static_cast<std::size_t>(row) * kHandNodes;
-    }
-    const Vec3* positions(HandType side, int row) const {
-        return sides_[index(side)].positions.data() + static_cast<std::size_t>(row) * kHandNodes;
-    }
+    /// arm-less row is its own estimate, see the file comment), written to
+    /// `out` (27 values) or returned.
+    void node_bases(HandType side, int row, Mat3* out) const;
+    void node_positions(HandType side, int row, Vec3* out) const;
+    std::array<Mat3, kHandNodes> bases(HandType side, int row) const;
+    std::array<Vec3, kHandNodes> positions(HandType side, int row) const;
+    /// The elbow (node 1 position) of a row, as positions() gives it.
+    Vec3 elbow(HandType side, int row) const;
     /// The 27 node positions of a row in the Leap world frame (unmirrored),
     /// an arm-less elbow held from row `hold_row` (the renderer: row 0).
     std::array<Vec3, kHandNodes> world_positions(HandType side, int row, int hold_row) const;
+    /// Bytes the cache itself holds (not the referenced store), for figures.
     std::size_t memory_bytes() const;
 
 private:
@@ -103,14 +119,16 @@ private:
         Array<int> row_of_frame;      // per source frame
         Array<int> source_frame;      // per row
         Array<std::uint8_t> has_arm;  // per row
-        Array<Mat3> bases;            // rows x 27
-        Array<Vec3> positions;        // rows x 27
+        Array<std::uint8_t> hand;     // per row, referenced form: the hand's index in its frame
+        Array<Mat3> bases;            // rows x 27, owned form
+        Array<Vec3> positions;        // rows x 27, owned form
     };
     static std::size_t index(HandType side) { return side == HandType::Right ? 1 : 0; }
     void add_row(HandType side, const Hand& hand);
     void reserve(std::size_t frames);
     void reserve_rows(const std::size_t rows[2]);  // per side, index()
 
+    std::shared_ptr<const FrameStore> store_;  // the referenced form's store
     std::string source_;
     double declared_frame_rate_ = 0;
     std::vector<std::int64_t, HugePageAllocator<std::int64_t>> timestamps_us_;
@@ -143,8 +161,8 @@ public:
     /// The bases of the first accepted frame (HandTrackRows::anchor_row).
     std::array<Mat3, kHandNodes> anchor() const;
     std::size_t size() const { return rows_ ? rows_->rows.size() : 0; }
-    /// The cache's array of 27 bases of accepted frame f (no copy).
-    const Mat3* data(std::size_t f) const;
+    /// The 27 bases of accepted frame f into `out` (the kernel's gather).
+    void copy(std::size_t f, Mat3* out) const;
     std::shared_ptr<const HandTrackRows> rows_;
 };
 

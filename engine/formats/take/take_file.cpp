@@ -697,7 +697,7 @@ private:
 
 }  // namespace
 
-std::shared_ptr<const FrameStore> read_take_file_store(const std::string& path) {
+std::shared_ptr<const FrameStore> read_take_file_store(const std::string& path, TakeFileContents* contents) {
     {
         MappedFile map(path);
         if (map.ok()) {
@@ -707,11 +707,15 @@ std::shared_ptr<const FrameStore> read_take_file_store(const std::string& path) 
             TakeFileContents c = parse_take(map.bytes(), path, &builder, [&](std::size_t pos) {
                 if (pos >= (std::size_t{1} << 22)) map.release_before(pos - (std::size_t{1} << 20));
             });
-            builder.set_info(std::move(c.take.info));
+            builder.set_info(c.take.info);
+            if (contents) {
+                c.take.frames.clear();
+                *contents = std::move(c);
+            }
             return builder.finish();
         }
     }
-    return parse_take_file_store(read_file(path), path, nullptr);
+    return parse_take_file_store(read_file(path), path, contents);
 }
 
 }  // namespace rosemotion

@@ -120,12 +120,16 @@ std::shared_ptr<const FrameStore> parse_take_file_store(std::string_view bytes, 
                                                         TakeFileContents* contents = nullptr);
 /// A take file into a Float store (as above), memory-mapped where it can be
 /// (pages dropped once read, so the take is held once). Errors as
-/// parse_take_file (a file that is not a take: "bad magic").
-std::shared_ptr<const FrameStore> read_take_file_store(const std::string& path);
+/// parse_take_file (a file that is not a take: "bad magic"). `contents` as
+/// for parse_take_file_store.
+std::shared_ptr<const FrameStore> read_take_file_store(const std::string& path, TakeFileContents* contents = nullptr);
 /// A take (Float store, as above) or any Leap recording (Double store: the
 /// readers' full precision), by the one rule of formats/input.hpp (defined in
-/// formats/input.cpp); a BVH file is an InputError.
-std::shared_ptr<const FrameStore> read_frame_store(const std::string& path);
+/// formats/input.cpp); a BVH file is an InputError. For a take, `contents`
+/// (optional) gets its metadata, end, events and recovery and `*is_take`
+/// is set.
+std::shared_ptr<const FrameStore> read_frame_store(const std::string& path, TakeFileContents* contents = nullptr,
+                                                   bool* is_take = nullptr);
 
 struct TakeWriterOptions {
     int flush_period_ms = 50;   ///< a chunk is written at least this often while frames arrive

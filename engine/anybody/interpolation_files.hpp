@@ -1,6 +1,7 @@
-// AnyBody interpolation files from any input (a Leap recording, a take or a
-// BVH with the 27-node hand): shared by `convert --to anybody` and
-// `anybody run --from`.
+// AnyBody interpolation files from any input (a Leap recording, a take, a
+// BVH with the 27-node hand, or an edit's clip of a store): the one path
+// `convert --to anybody`, `anybody run --from` and the editor's export use
+// (docs/anyscript.md).
 #pragma once
 
 #include "formats/anyscript/anyscript_cut.hpp"
@@ -10,11 +11,12 @@
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-namespace rosemotion::app {
+namespace rosemotion {
 
 struct InterpolationRequest {
     std::string in;
@@ -28,9 +30,16 @@ struct InterpolationRequest {
     /// is set, `in` is not read; the solve runs over `source_frames`.
     std::shared_ptr<const FrameStore> store;
     std::vector<int> source_frames;
+    /// The store's track cache when the caller has one (the editor): reused,
+    /// not rebuilt. Optional.
+    std::shared_ptr<const TrackCache> cache;
     int list_in = 0, list_out = -1;  ///< the in/out positions in source_frames (SolveOptions)
     /// Without arm data: wrist/elbow not measured (neutral posture) or the identity-arm estimate.
     ArmEstimate arm = ArmEstimate::NotMeasured;
+    /// Called with each note for the user, in order, as it arises ("warning:
+    /// ..." from a BVH reader, "note: ..." from a recording's reader or the
+    /// solve), before any error is thrown. Optional.
+    std::function<void(const std::string&)> on_note;
 };
 
 /// The request from the command-line words both commands share.
@@ -45,9 +54,9 @@ struct InterpolationSet {
     std::string summary;    ///< e.g. "412 of 431 frames accepted (right hand, ...)"
 };
 
-/// Loads the input, solves it (or takes a BVH's stored angles) and formats
-/// the nine files. Throws InputError for bad input. Prints notes (warnings of
-/// the reader) to stderr.
+/// Loads the input (a take straight into a float store, never decoded into
+/// frames), solves it (or takes a BVH's stored angles) and formats the nine
+/// files. Throws InputError for bad input. Notes go to request.on_note.
 InterpolationSet make_interpolation_files(const InterpolationRequest& request);
 
-}  // namespace rosemotion::app
+}  // namespace rosemotion
