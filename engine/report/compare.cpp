@@ -317,7 +317,7 @@ JointAngles solve_file(const std::string& path, const std::string& joint) {
         for (int f = 0; f < store->frames() && !right; ++f) right = store->has_hand(f, HandType::Right);
         opt.hand = right ? HandType::Right : HandType::Left;
     }
-    auto cache = TrackCache::build(*store);
+    auto cache = TrackCache::build(store);
     return angles_of(solve(*cache, frames, opt), ArmEstimate::NotMeasured);
 }
 

@@ -101,7 +101,7 @@ void solve_range(Context& c) {
     so.hand = c.hand;
     so.list_in = c.first;
     so.list_out = c.last;
-    auto cache = TrackCache::build(s);
+    auto cache = TrackCache::build(c.in.store);
     c.solved = solve(*cache, c.in.list, so);
     c.angles = angles_of(c.solved, ArmEstimate::NotMeasured);
     for (int src : c.solved.track.source_frames) c.angle_t.push_back(c.time_of(src));
