@@ -21,9 +21,11 @@ debs=(
 [ "${ROSEMOTION_SETUP_TESTS:-0}" = 1 ] && debs+=(clang-format)
 # scripts/fuzz.sh only (ROSEMOTION_SETUP_FUZZ=1): clang with libFuzzer and its sanitizer runtimes.
 [ "${ROSEMOTION_SETUP_FUZZ:-0}" = 1 ] && debs+=(clang)
-# The report test only (ROSEMOTION_SETUP_CHROMIUM=1, tests/render_report.cpp):
-# headless Chromium opens `rosemotion report`'s HTML and screenshots it.
-[ "${ROSEMOTION_SETUP_CHROMIUM:-0}" = 1 ] && debs+=(chromium)
+# The report test (tests/render_report.cpp): headless Chromium opens
+# `rosemotion report`'s HTML and screenshots it. Installed by scripts/test.sh
+# (ROSEMOTION_SETUP_TESTS=1) or on its own with ROSEMOTION_SETUP_CHROMIUM=1;
+# the demo does not need it.
+[ "${ROSEMOTION_SETUP_TESTS:-0}${ROSEMOTION_SETUP_CHROMIUM:-0}" != 00 ] && debs+=(chromium)
 need_node=1
 if command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; then need_node=0; fi
 [ "$need_node" = 1 ] && debs+=(nodejs npm)

@@ -121,7 +121,8 @@ std::vector<std::string> chromium(const std::vector<std::string>& extra) {
 
 TEST_CASE("report: the bundled recording's report in headless Chromium, every image decoding, nothing external") {
     REQUIRE_MESSAGE(have_chromium(),
-                    "chromium is not installed: run ROSEMOTION_SETUP_CHROMIUM=1 scripts/setup.sh (Debian chromium, "
+                    "chromium is not installed: run scripts/test.sh or ROSEMOTION_SETUP_CHROMIUM=1 scripts/setup.sh "
+                    "(Debian chromium, "
                     "for this test only)");
     const std::string dir = testutil::scratch_dir("report");
     const std::string html_path = dir + "/report.html";
