@@ -3,6 +3,8 @@
 #include "editor/editor_app.hpp"
 
 #include "editor/angle_model.hpp"
+#include "editor/anybody_panel.hpp"
+#include "editor/capture_panel.hpp"
 #include "editor/curves_panel.hpp"
 #include "editor/export_panel.hpp"
 #include "editor/file_browser.hpp"
@@ -72,6 +74,11 @@ EditorApp::EditorApp(std::unique_ptr<EditorHost> host, const std::string& file, 
     curves_ = std::make_unique<CurvesPanel>();
     export_ = std::make_unique<ExportPanel>();
     export_->fill_clip = [this](ExportRequest& q) { fill_export_clip(q); };
+    live_capture_ = std::make_unique<CapturePanel>();
+    live_capture_->folder = prefs_.capture_folder;
+    anybody_panel_ = std::make_unique<AnyBodyPanel>();
+    anybody_panel_->form.main = prefs_.anybody_main;
+    anybody_panel_->form.con = prefs_.anybody_con;
     // A file that cannot be read opens the window anyway, on the bundled
     // recording, with the error (file and line) in front.
     if (!open_file(file)) {
@@ -104,7 +111,9 @@ EditorApp::EditorApp(std::unique_ptr<EditorHost> host, const std::string& file, 
 
 EditorApp::~EditorApp() {
     ImGui::SetCurrentContext(imgui_);
-    viewport_.reset();  // GL objects while the context is current
+    live_capture_.reset();   // the live view's GL objects; an open take closes complete
+    anybody_panel_.reset();  // stops a running AnyBodyCon
+    viewport_.reset();       // GL objects while the context is current
     renderer_.reset();
     host_->shutdown_imgui();
     ImGui::DestroyContext(imgui_);
@@ -124,6 +133,7 @@ bool EditorApp::frame(bool capture) {
     if (player_) dropped.insert(dropped.end(), player_->dropped().begin(), player_->dropped().end());
     if (!dropped.empty()) request_open(dropped.back());
     if (!open_next_.empty()) open_file(std::exchange(open_next_, {}));
+    live_frame();
     if (host_->take_close_request()) request_quit();
     const double dt = host_->frame_time_s();
     sync_angles();
@@ -240,6 +250,7 @@ void EditorApp::shortcuts() {
     if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) request_quit();
     if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_O, false)) open_browser();
     if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_E, false)) export_->open = true;
+    live_shortcuts();
     edit_shortcuts();
 }
 

@@ -29,6 +29,8 @@ struct ImDrawList;
 namespace rosemotion::editor {
 
 class AngleModel;
+class AnyBodyPanel;
+class CapturePanel;
 class CurvesPanel;
 class ExportPanel;
 struct ExportRequest;
@@ -65,6 +67,9 @@ struct EditorSettings {
 struct EditorPrefs {
     std::vector<std::string> recent_files;   ///< absolute paths of opened files
     std::vector<std::string> recent_places;  ///< their folders
+    std::string capture_folder;              ///< where the capture panel's dated takes go ("": config_dir()/takes)
+    std::string anybody_main;                ///< the AnyBody panel's main .any file
+    std::string anybody_con;                 ///< the AnyBody panel's AnyBodyCon path ("": found as the CLI finds it)
     std::string problem;                     ///< why the file could not be read ("" when fine)
 };
 /// Reads the settings file; a missing one gives empty lists, a bad one
@@ -188,6 +193,11 @@ public:
     std::shared_ptr<const AngleModel> angles_shared() const { return angles_; }
     CurvesPanel& curves() { return *curves_; }
     ExportPanel& export_panel() { return *export_; }
+    /// The live capture panel and the AnyBody panel (issue 12), shown in
+    /// the side panel when chosen (side_mode(): 0 inspector, 1 capture, 2 AnyBody).
+    CapturePanel& capture() { return *live_capture_; }
+    AnyBodyPanel& anybody() { return *anybody_panel_; }
+    int& side_mode() { return side_mode_; }
     bool& curves_shown() { return curves_shown_; }
     /// The source frames (0-based, in clip order) that the curves solve, the
     /// range-of-motion table covers and the export writes: the in/out range
@@ -249,6 +259,14 @@ private:
     void draw_help();
     void draw_error();
     void draw_curves(const LayoutRects::Rect& r);
+    // live_hooks.cpp: the capture and AnyBody panels in the editor.
+    void live_frame();
+    bool draw_live_side(const LayoutRects::Rect& r);
+    bool draw_live_viewport(const LayoutRects::Rect& r);
+    void draw_live_menu();
+    float results_height(float top_h) const;
+    void draw_results(const LayoutRects::Rect& r);
+    void live_shortcuts();
 
     std::unique_ptr<EditorHost> host_;
     ImGuiContext* imgui_ = nullptr;
@@ -292,7 +310,10 @@ private:
     std::unique_ptr<CurvesPanel> curves_;
     std::unique_ptr<ExportPanel> export_;
     bool curves_shown_ = false;  // View > Joint-angle curves
-    struct AnglesKey {           // what the angles were solved for
+    std::unique_ptr<CapturePanel> live_capture_;
+    std::unique_ptr<AnyBodyPanel> anybody_panel_;
+    int side_mode_ = 0;
+    struct AnglesKey {  // what the angles were solved for
         std::vector<Segment> segments;
         int in = -1, out = -1, clip = -1;
         bool operator==(const AnglesKey&) const = default;

@@ -60,6 +60,9 @@ EditorPrefs load_prefs(const std::string& path) {
         const nlohmann::json j = nlohmann::json::parse(read_file(path));
         p.recent_files = string_list(j, "recent_files");
         p.recent_places = string_list(j, "recent_places");
+        p.capture_folder = j.value("capture_folder", std::string());
+        p.anybody_main = j.value("anybody_main", std::string());
+        p.anybody_con = j.value("anybody_con", std::string());
     } catch (const std::exception& e) {
         p.problem = path + ": " + e.what() + " (the settings start afresh)";
     }
@@ -71,7 +74,10 @@ void save_prefs(const std::string& path, const EditorPrefs& p) {
     const nlohmann::json j = {{"format", "rosemotion-editor-settings"},
                               {"version", 1},
                               {"recent_files", p.recent_files},
-                              {"recent_places", p.recent_places}};
+                              {"recent_places", p.recent_places},
+                              {"capture_folder", p.capture_folder},
+                              {"anybody_main", p.anybody_main},
+                              {"anybody_con", p.anybody_con}};
     write_file_atomic(path, j.dump(2) + "\n");
 }
 

@@ -151,6 +151,8 @@ void EditorApp::draw_ui(double dt_s) {
     float top_h = std::max(1.0f, H - menu_h - transport_h - timeline_h - status_h);
     const float curves_h = curves_shown_ ? std::round(top_h * 0.45f) : 0;  // the curves under the viewport
     top_h -= curves_h;
+    const float results_h = results_height(top_h + curves_h);  // AnyBody results under them (live_hooks.cpp)
+    top_h -= results_h;
     // The side panel runs the full height on the right (at 1280x720 its
     // sections and the history fit); viewport, curves, transport and timeline
     // share the width left of it, so the curves and the timeline keep one x axis.
@@ -158,13 +160,14 @@ void EditorApp::draw_ui(double dt_s) {
     layout_.menu = {0, 0, W, menu_h};
     layout_.viewport = {0, menu_h, main_w, top_h};
     layout_.side = {main_w, menu_h, side_w, H - menu_h - status_h};
-    layout_.transport = {0, menu_h + top_h + curves_h, main_w, transport_h};
-    layout_.timeline = {0, menu_h + top_h + curves_h + transport_h, main_w, timeline_h};
+    layout_.transport = {0, menu_h + top_h + curves_h + results_h, main_w, transport_h};
+    layout_.timeline = {0, menu_h + top_h + curves_h + results_h + transport_h, main_w, timeline_h};
     layout_.status = {0, H - status_h, W, status_h};
     // The timeline and transport first: a seek there shows in this frame's viewport.
     draw_transport(layout_.transport);
     draw_timeline(layout_.timeline);
     if (curves_shown_) draw_curves({0, menu_h + top_h, main_w, curves_h});
+    if (results_h > 0) draw_results({0, menu_h + top_h + curves_h, main_w, results_h});
     draw_side_panel(layout_.side);
     draw_viewport(layout_.viewport);
     draw_status(layout_.status, dt_s);
@@ -202,6 +205,7 @@ float EditorApp::draw_menu_bar() {
             ImGui::MenuItem("Joint-angle curves", "C", &curves_shown_);
             ImGui::EndMenu();
         }
+        draw_live_menu();
         if (ImGui::BeginMenu("Playback")) {
             if (ImGui::MenuItem(transport_.playing() ? "Pause" : "Play", "Space")) transport_.toggle_playing(*source_);
             if (ImGui::MenuItem("Previous frame", "Left")) transport_.step(-1, *source_);
@@ -238,7 +242,8 @@ void EditorApp::draw_viewport(const LayoutRects::Rect& r) {
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
     ImGui::Begin("Viewport", nullptr, kPanelFlags | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
     ImGui::PopStyleVar();
-    viewport_->draw(transport_.frame(), r.w, r.h);
+    const bool live = draw_live_viewport(r);  // a live source's newest frame (live_hooks.cpp)
+    if (!live) viewport_->draw(transport_.frame(), r.w, r.h);
     ImGui::SetItemAllowOverlap();
 
     // Overlays: where we are (top-left) and the view presets (top-right).
@@ -248,13 +253,15 @@ void EditorApp::draw_viewport(const LayoutRects::Rect& r) {
     std::snprintf(where, sizeof where, "Frame %d  \xC2\xB7  %s", transport_.frame() + 1,
                   clock_text(transport_.time_s()).c_str());
     const ImVec2 ws = ImGui::CalcTextSize(where);
-    dl->AddRectFilled(ImVec2(r.x + pad - 8, r.y + pad - 4), ImVec2(r.x + pad + ws.x + 8, r.y + pad + ws.y + 4),
-                      palette::rgba(20, 21, 24, 190), 4);
-    dl->AddText(ImVec2(r.x + pad, r.y + pad), palette::kText, where);
-    if (source_->hands_in_frame(transport_.frame()) == 0)
-        dl->AddText(ImVec2(r.x + pad, r.y + pad + ImGui::GetFontSize() * 1.4f), palette::kAbsent,
-                    "no hand tracked in this frame");
-    draw_joint_readout(r);
+    if (!live) {
+        dl->AddRectFilled(ImVec2(r.x + pad - 8, r.y + pad - 4), ImVec2(r.x + pad + ws.x + 8, r.y + pad + ws.y + 4),
+                          palette::rgba(20, 21, 24, 190), 4);
+        dl->AddText(ImVec2(r.x + pad, r.y + pad), palette::kText, where);
+        if (source_->hands_in_frame(transport_.frame()) == 0)
+            dl->AddText(ImVec2(r.x + pad, r.y + pad + ImGui::GetFontSize() * 1.4f), palette::kAbsent,
+                        "no hand tracked in this frame");
+        draw_joint_readout(r);
+    }
 
     const char* names[] = {"Front", "Side", "Top", "Sensor"};
     const render::ViewPreset presets[] = {render::ViewPreset::Front, render::ViewPreset::Side, render::ViewPreset::Top,
@@ -288,6 +295,10 @@ void EditorApp::draw_side_panel(const LayoutRects::Rect& r) {
     ImGui::PopStyleColor();
     // A hairline between viewport and panel.
     ImGui::GetWindowDrawList()->AddLine(ImVec2(r.x, r.y), ImVec2(r.x, r.y + r.h), palette::kBorder);
+    if (draw_live_side(r)) {  // the Capture or AnyBody tab (live_hooks.cpp)
+        ImGui::End();
+        return;
+    }
 
     const MotionSource& s = *source_;
     ImGui::PushStyleVar(ImGuiStyleVar_CellPadding, ImVec2(4, 1));
