@@ -97,5 +97,12 @@ endforeach()
 # The ui tier runs the editor library headless (OSMesa) and the real window
 # under xvfb-run (Debian xvfb, installed by scripts/setup.sh).
 if(TARGET test_ui)
-  target_link_libraries(test_ui PRIVATE rosemotion_editor)
+  target_link_libraries(test_ui PRIVATE rosemotion_editor rosemotion_capture)
+  # The capture panel's tests use the stand-in libLeapC and AnyBodyCon too (ui_live.cpp).
+  if(TARGET leapc_stub_v5)
+    add_dependencies(test_ui leapc_stub_v5)
+    target_compile_definitions(test_ui PRIVATE ROSEMOTION_LEAPC_STUB_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  endif()
+  add_dependencies(test_ui fake_anybodycon)
+  target_compile_definitions(test_ui PRIVATE ROSEMOTION_FAKE_ANYBODYCON="$<TARGET_FILE:fake_anybodycon>")
 endif()

@@ -75,10 +75,6 @@ std::vector<render::Figure> frame_figures(const Frame& f) {
     return out;
 }
 
-const char* hand_choice_name(HandChoice c) {
-    return c == HandChoice::Right ? "Right" : c == HandChoice::Left ? "Left" : "Both";
-}
-
 }  // namespace
 
 std::string source_spec(const CaptureForm& f) {
@@ -183,7 +179,7 @@ CapturePanel::~CapturePanel() {
 
 // ---- live source and takes ----------------------------------------------------------
 
-bool CapturePanel::start_live() {
+bool CapturePanel::start_live(bool record) {
     stop_live();
     error_.clear();
     capture::SourceSettings ss;
@@ -199,6 +195,7 @@ bool CapturePanel::start_live() {
         ro.hand = form.hand;
         ro.fps = form.fps_limit;
         ro.block_when_full = !capture::source_is_live(spec_, ss);
+        ro.max_frames = form.max_frames;
         // The drain thread's copy for the curves: a lock-free push; a full
         // ring skips the sample (counted), the take never waits for the UI.
         auto ring = std::make_shared<capture::SpscRing<capture::CaptureRecord>>(kCurveRing);
@@ -220,6 +217,7 @@ bool CapturePanel::start_live() {
     tracker_ = capture::TrackerState::Waiting;
     service_reachable_ = false;
     reset_curves(0);
+    if (record && !start_recording()) return false;
     recorder_->start();
     add_log("source " + spec_ + " starting");
     {
@@ -267,7 +265,7 @@ bool CapturePanel::start_recording() {
     take_path_ = path;
     pending_take_ = true;
     // The take begins with the first frame produced after this call; so do the curves.
-    reset_curves(capture::steady_ns());
+    if (recorder_->stats().capture.state != capture::CaptureState::NotStarted) reset_curves(capture::steady_ns());
     recorder_->start_recording(std::move(q));
     add_log("recording to " + path);
     return true;
@@ -282,7 +280,10 @@ void CapturePanel::toggle_recording() {
         stop_recording();
         return;
     }
-    if (!recorder_ && !start_live()) return;
+    if (!recorder_) {
+        start_live(true);
+        return;
+    }
     start_recording();
 }
 

@@ -55,6 +55,7 @@ struct CaptureForm {
     ReferenceMode reference = ReferenceMode::FirstFrame;
     HandType curve_hand = HandType::Right;
     double window_s = 5;
+    std::int64_t max_frames = 0;   ///< stop the source after this many frames (0: no limit)
     std::vector<CurveKey> curves;  ///< (node, axis) shown; default: index 2 X, wrist X
 };
 
@@ -100,8 +101,10 @@ public:
     std::string out_path;
 
     /// Starts the chosen source (non-blocking: it opens on the capture
-    /// thread). False with error() when the spec is bad. Stops a running one first.
-    bool start_live();
+    /// thread). False with error() when the spec is bad. Stops a running one
+    /// first. `record`: a take begins with the source's very first frame (R
+    /// while no source runs).
+    bool start_live(bool record = false);
     /// Stops the source; an open take closes complete ("stopped").
     void stop_live();
     bool live() const { return recorder_ != nullptr; }
@@ -130,6 +133,11 @@ public:
     /// The live curve samples: time (s, device clock from the curve anchor) and values per form.curves.
     const std::vector<double>& curve_times() const { return curve_t_; }
     const std::vector<std::vector<double>>& curve_values() const { return curve_v_; }
+    /// The device timestamp (us) of the curves' first frame (the reference's
+    /// first frame), -1 before it arrived.
+    std::int64_t curve_anchor_timestamp_us() const {
+        return anchor_row_ < 0 ? -1 : cache_->timestamp_us(cache_->source_frame(form.curve_hand, anchor_row_));
+    }
     /// Source-to-screen latency of every live-view draw so far (ms; the bench's p99).
     const std::vector<double>& latency_samples() const { return latency_ms_; }
     DeviceStatus device_status() const;
