@@ -46,6 +46,13 @@ const std::string kPinchJson = testutil::data("corpus/leap/pinch-57fps.json");
 const std::string kH5 = testutil::data("corpus/anybody/test.anydata.h5");
 constexpr double kStep = 1.0 / 60;
 
+// The working folder for a scope (screenshots show relative paths, the same on every machine).
+struct InFolder {
+    fs::path old = fs::current_path();
+    explicit InFolder(const std::string& dir) { fs::current_path(dir); }
+    ~InFolder() { fs::current_path(old); }
+};
+
 std::unique_ptr<EditorApp> headless_editor(int w = 1280, int h = 720, const std::string& file = kPinch) {
     HostOptions o;
     o.width = w;
@@ -240,21 +247,40 @@ TEST_CASE("ui capture: the stand-in libLeapC connects, reports its device, survi
         play(*app, "key R\n", 2);  // no source yet: R starts it and records from its first frame
         CHECK(cp.live());
         const Take file = at_take_precision(read_leap_recording(kPinch));
-        REQUIRE(frames_until(*app,
-                             [&] { return cp.stats().take_frames >= static_cast<std::int64_t>(file.frames.size()); }));
+        auto connections = [&] {
+            int n = 0;
+            for (const std::string& l : cp.log()) n += l.find("LeapC: connected") != std::string::npos;
+            return n;
+        };
+        // Every frame of the recording, and the second connection after the restart.
+        REQUIRE(frames_until(*app, [&] {
+            return cp.stats().take_frames >= static_cast<std::int64_t>(file.frames.size()) && connections() >= 2;
+        }));
         CHECK(logged(cp, "device attached"));
         CHECK(logged(cp, "connection to the tracking service lost"));
-        int connected = 0;
-        for (const std::string& l : cp.log()) connected += l.find("LeapC: connected") != std::string::npos;
-        CHECK(connected == 2);
+        CHECK(connections() == 2);
         CHECK(cp.device_status().leapc_found);
         play(*app, "key R\n", 2);
         REQUIRE(frames_until(*app, [&] { return app->source().path() == dir + "/leapc.take"; }));
         TakeFileContents c = read_take_file(dir + "/leapc.take");
         CHECK(c.end->frames_dropped == 0);
         REQUIRE(c.take.frames.size() >= file.frames.size());
-        c.take.frames.resize(file.frames.size());
-        testutil::require_same_records(c.take.frames, file);
+        // The frames of the stub's recording (LeapC hands bases as quaternions:
+        // positions and ids compared, as capture_leapc.cpp does).
+        for (std::size_t i = 0; i < file.frames.size(); ++i) {
+            const Frame& a = c.take.frames[i];
+            const Frame& b = file.frames[i];
+            REQUIRE(a.id == b.id);
+            REQUIRE(a.timestamp_us == b.timestamp_us);
+            REQUIRE(a.hands.size() == b.hands.size());
+            for (std::size_t h = 0; h < a.hands.size(); ++h) {
+                REQUIRE(a.hands[h].type == b.hands[h].type);
+                REQUIRE(a.hands[h].palm.position == b.hands[h].palm.position);
+                for (int f = 0; f < 5; ++f)
+                    for (int k = 0; k < 4; ++k)
+                        REQUIRE(a.hands[h].digits[f].bones[k].next_joint == b.hands[h].digits[f].bones[k].next_joint);
+            }
+        }
         cp.stop_live();
     }
     ::unsetenv("ROSEMOTION_LEAPC_STUB_RECORDING");
@@ -338,12 +364,14 @@ TEST_CASE("ui capture: the npm ws Leap service streams into a take equal to its 
 TEST_CASE("ui capture: the panel recording matches its baselines (1280x720 and 1920x1080)") {
     for (auto [w, h] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
         const std::string dir = testutil::scratch_dir("ui-capture-shot-" + std::to_string(w));
+        InFolder in(dir);
         auto app = headless_editor(w, h);
         CapturePanel& cp = app->capture();
         app->side_mode() = 1;
-        cp.folder = dir;
+        cp.folder = "takes";
         cp.form.motion = "rest";  // a still hand: the live view and the curves are the same every run
-        cp.out_path = dir + "/shot.take";
+        cp.out_path = "takes/shot.take";
+        fs::create_directories("takes");
         REQUIRE(cp.start_live(true));
         REQUIRE(frames_until(*app, [&] { return cp.stats().take_time_s >= 1.2; }));
         app->frame(true);
@@ -478,21 +506,23 @@ TEST_CASE("ui anybody: the results of the in/out range are drawn on the timeline
     const std::string dir = testutil::scratch_dir("ui-anybody-range");
     Env env;
     env.set("FAKE_ANYBODYCON_H5", kH5);
+    env.set("ROSEMOTION_ANYBODYCON", ROSEMOTION_FAKE_ANYBODYCON);  // found as the CLI finds it
+    InFolder in(dir);
     for (auto [w, h] : {std::pair{1280, 720}, std::pair{1920, 1080}}) {
         auto app = headless_editor(w, h);
         AnyBodyPanel& ab = app->anybody();
-        fs::remove_all(dir + "/model dir");
-        ab.form.main = model_folder(dir);
-        ab.form.con = ROSEMOTION_FAKE_ANYBODYCON;
-        set_in_out(*app, 40, 139);
+        fs::remove_all("model dir");
+        model_folder(".");
+        ab.form.main = "model dir/HAND.Main.any";
+        set_in_out(*app, 20, 119);
         run_and_wait(*app);
         INFO(ab.message());
         REQUIRE(ab.state() == AnyBodyState::Finished);
         // Every frame sent lies in the range, in order; the first at the in point.
         const auto& t = ab.sent_times();
         REQUIRE(static_cast<int>(t.size()) == ab.frames_sent);
-        CHECK(t.front() >= app->source().time_s(40));
-        CHECK(t.back() <= app->source().time_s(139));
+        CHECK(t.front() >= app->source().time_s(20));
+        CHECK(t.back() <= app->source().time_s(119));
         CHECK(std::is_sorted(t.begin(), t.end()));
         // 100 study steps over the frames sent: the first and last at its ends.
         CHECK(ab.step_time(0, 100) == t.front());
@@ -506,7 +536,8 @@ TEST_CASE("ui anybody: the results of the in/out range are drawn on the timeline
         // Drawn only between the in and out points' x.
         const TimelineGeometry& g = app->timeline();
         const float xa = g.x_of(t.front()), xb = g.x_of(t.back());
-        CHECK(coloured(app->last_capture(), {p.x, p.y, xa - p.x - 2, p.h}) < 30);  // the legend's text only
+        // Under the legend (its first lines), nothing before the in point.
+        CHECK(coloured(app->last_capture(), {p.x, p.y + p.h * 0.4f, xa - p.x - 2, p.h * 0.6f}) == 0);
         CHECK(coloured(app->last_capture(), {xa, p.y + p.h * 0.25f, xb - xa, p.h * 0.75f}) > 200);
         CHECK(coloured(app->last_capture(), {xb + 3, p.y, g.x1 - xb - 3, p.h}) == 0);
         const auto res = rendertest::check_baseline("ui_anybody_results_" + std::to_string(w), app->last_capture());

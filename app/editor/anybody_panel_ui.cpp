@@ -98,7 +98,7 @@ void AnyBodyPanel::draw(const std::function<AnyBodyClip()>& clip) {
     ImGui::EndChild();
     if (csv_buf_[0] == 0)
         std::snprintf(csv_buf_, sizeof csv_buf_, "%s",
-                      (std::filesystem::path(model_dir.empty() ? "." : model_dir) / "results.csv").string().c_str());
+                      (std::filesystem::path(form.main).parent_path() / "results.csv").string().c_str());
     ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - ImGui::GetFontSize() * 6);
     ImGui::InputText("##abcsv", csv_buf_, sizeof csv_buf_);
     ImGui::SameLine();

@@ -214,6 +214,7 @@ bool CapturePanel::start_live(bool record) {
         return false;
     }
     event_cursor_ = 0;
+    framed_ = false;
     tracker_ = capture::TrackerState::Waiting;
     service_reachable_ = false;
     reset_curves(0);
@@ -441,6 +442,22 @@ void CapturePanel::update() {
 
 // ---- live view ----------------------------------------------------------------------
 
+// The live view's camera: the viewport's angles, aimed at the first live
+// frame's hands (the opened take's framing rarely fits a live hand).
+void CapturePanel::frame_live_camera(const render::Scene& scene, const render::Camera& camera) {
+    Vec3 lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+    for (const render::Figure& f : scene.figures)
+        for (const render::FigureJoint& j : f.joints)
+            if (j.frame && j.visible)
+                for (int k = 0; k < 3; ++k)
+                    lo[k] = std::min(lo[k], j.position[k]), hi[k] = std::max(hi[k], j.position[k]);
+    live_camera_ = camera;
+    live_camera_.target = 0.5 * (lo + hi);
+    const double radius = 0.5 * norm(hi - lo);
+    live_camera_.distance = std::max(100.0, 1.1 * radius / std::tan(live_camera_.fov_y_deg * 3.14159265358979 / 360));
+    framed_ = true;
+}
+
 void CapturePanel::draw_live_view(render::Renderer& renderer, const render::Camera& camera, float w, float h) {
     if (!target_) target_ = std::make_unique<TextureTarget>(renderer.gl());
     const int iw = std::max(1, static_cast<int>(w)), ih = std::max(1, static_cast<int>(h));
@@ -451,6 +468,7 @@ void CapturePanel::draw_live_view(render::Renderer& renderer, const render::Came
     scene.grid_spacing = 20;
     if (have) {
         scene.figures = frame_figures(decode_frame(r.header, r.hands));
+        if (!framed_ && !scene.figures.empty()) frame_live_camera(scene, camera);
         figures_.latency_ms = static_cast<double>(capture::steady_ns() - r.produced_ns) * 1e-6;
         figures_.shown_sequence = recorder_->latest_sequence();
         latency_ms_.push_back(figures_.latency_ms);
@@ -460,7 +478,7 @@ void CapturePanel::draw_live_view(render::Renderer& renderer, const render::Came
     GLint prev = 0;
     gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &prev);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target_->framebuffer());
-    renderer.draw(scene, camera, render::Viewport{0, 0, iw, ih}, live_style());
+    renderer.draw(scene, framed_ ? live_camera_ : camera, render::Viewport{0, 0, iw, ih}, live_style());
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(prev));
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(target_->texture())), ImVec2(w, h),
                  ImVec2(0, 1), ImVec2(1, 0));

@@ -22,6 +22,7 @@
 #include "capture/sources.hpp"
 #include "capture/usb.hpp"
 #include "render/renderer.hpp"
+#include "render/scene.hpp"
 #include "solve/track_cache.hpp"
 
 #include <atomic>
@@ -186,6 +187,9 @@ private:
     std::unique_ptr<Watch> watch_;
     // Live view.
     std::unique_ptr<TextureTarget> target_;
+    render::Camera live_camera_;
+    bool framed_ = false;
+    void frame_live_camera(const render::Scene& scene, const render::Camera& camera);
     LayoutRects::Rect record_rect_;
     float window_f_ = 5;
     char folder_buf_[1024] = "", path_buf_[1024] = "", replay_buf_[1024] = "", leapc_buf_[1024] = "", ws_buf_[512] = "";

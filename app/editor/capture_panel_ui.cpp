@@ -64,9 +64,9 @@ void CapturePanel::draw(const std::string& config_folder) {
     if (folder.empty()) folder = (std::filesystem::path(config_folder) / "takes").string();
     ImGui::PushItemWidth(-1);
     draw_source_form();
-    draw_status();
     draw_record_row(config_folder);
     draw_curves_plot();
+    draw_status();
     heading("MESSAGES");
     ImGui::BeginChild("##capture-log", ImVec2(0, 0), false);
     for (const std::string& line : log_) ImGui::TextWrapped("%s", line.c_str());
@@ -88,11 +88,12 @@ void CapturePanel::draw_source_form() {
             int m = 0;
             for (int i = 0; i < 7; ++i)
                 if (form.motion == motions[i]) m = i;
-            ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.45f);
+            const float third = (ImGui::GetContentRegionAvail().x - 2 * ImGui::GetStyle().ItemSpacing.x) / 3;
+            ImGui::SetNextItemWidth(third);
             if (ImGui::Combo("##motion", &m, motions, 7)) form.motion = motions[m];
             ImGui::SameLine();
-            ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.5f);
-            ImGui::InputDouble("Hz##rate", &form.rate_hz, 0, 0, "%.0f Hz");
+            ImGui::SetNextItemWidth(third);
+            ImGui::InputDouble("##rate", &form.rate_hz, 0, 0, "%.0f Hz");
             form.rate_hz = std::clamp(form.rate_hz, 1.0, 5000.0);
             ImGui::SameLine();
             int h = static_cast<int>(form.synthetic_hand);
@@ -158,7 +159,7 @@ void CapturePanel::draw_status() {
     for (const std::string& p : d.plug) ImGui::TextDisabled("%s", p.c_str());
     if (!live()) return;
     const LiveFigures f = figures_;
-    ImGui::Text("%s", recorder_->device().c_str());
+    ImGui::TextWrapped("%s", recorder_->device().c_str());
     const bool good = tracker_ == capture::TrackerState::Tracking;
     ImGui::TextColored(good ? kGreen : kAmber, "%s", tracker_text().c_str());
     ImGui::Text("%.1f Hz  \xC2\xB7  latency %.1f ms  \xC2\xB7  ", f.rate_hz, f.latency_ms);
@@ -174,10 +175,13 @@ void CapturePanel::draw_status() {
 void CapturePanel::draw_record_row(const std::string& config_folder) {
     heading("TAKE");
     (void)config_folder;
-    ImGui::TextDisabled("Folder");
     input_text("##folder", folder_buf_, sizeof folder_buf_, folder);
-    ImGui::TextDisabled("File (empty: a dated name in the folder)");
-    input_text("##takepath", path_buf_, sizeof path_buf_, out_path);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("The folder of dated takes (kept in the settings)");
+    if (std::string(path_buf_) != out_path && !ImGui::IsAnyItemActive())
+        std::snprintf(path_buf_, sizeof path_buf_, "%s", out_path.c_str());
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::InputTextWithHint("##takepath", "file: a dated name in the folder", path_buf_, sizeof path_buf_))
+        out_path = path_buf_;
     const bool rec = recording();
     ImGui::PushStyleColor(ImGuiCol_Button, rec ? ImVec4(0.70f, 0.16f, 0.16f, 1) : ImVec4(0.26f, 0.27f, 0.31f, 1));
     const float bh = ImGui::GetFrameHeight() * 1.4f;
@@ -195,24 +199,25 @@ void CapturePanel::draw_record_row(const std::string& config_folder) {
     if (pressed) toggle_recording();
     ImGui::SameLine();
     const capture::RecorderStats s = stats();
-    ImGui::BeginGroup();
+    ImGui::SetCursorPosY(ImGui::GetCursorPosY() + (bh - ImGui::GetFontSize()) * 0.5f);
     if (rec) {
         // The red indicator blinks once a second of the take.
         const bool on = std::fmod(s.take_time_s, 1.0) < 0.6;
         ImGui::TextColored(on ? kRed : ImVec4(0.5f, 0.2f, 0.2f, 1), "\xE2\x97\x8F REC");
         ImGui::SameLine();
         ImGui::Text("%s", elapsed_text(s.take_time_s).c_str());
-        ImGui::Text("%lld frames  \xC2\xB7  %s", static_cast<long long>(s.take_frames),
-                    bytes_text(s.take_bytes).c_str());
+        ImGui::Text("%lld frames  \xC2\xB7  %s  \xC2\xB7  %lld dropped", static_cast<long long>(s.take_frames),
+                    bytes_text(s.take_bytes).c_str(), static_cast<long long>(s.take_dropped));
     } else if (!summaries_.empty()) {
         const capture::RecordingSummary& l = summaries_.back();
-        ImGui::TextDisabled("last: %lld frames, %s", static_cast<long long>(l.frames_recorded),
-                            bytes_text(l.bytes).c_str());
-        ImGui::TextDisabled("%lld dropped", static_cast<long long>(l.frames_dropped));
+        ImGui::TextDisabled("not recording");
+        ImGui::TextDisabled("last take: %lld frames  \xC2\xB7  %s  \xC2\xB7  %lld dropped",
+                            static_cast<long long>(l.frames_recorded), bytes_text(l.bytes).c_str(),
+                            static_cast<long long>(l.frames_dropped));
     } else {
         ImGui::TextDisabled("not recording");
+        ImGui::NewLine();
     }
-    ImGui::EndGroup();
     if (!take_path_.empty()) ImGui::TextDisabled("%s", std::filesystem::path(take_path_).filename().string().c_str());
 }
 
@@ -230,7 +235,7 @@ void CapturePanel::draw_curves_plot() {
     ImGui::SetNextItemWidth(-1);
     ImGui::SliderFloat("##window", &window_f_, 1, 30, "last %.0f s");
     form.window_s = window_f_;
-    const float h = ImGui::GetFontSize() * 7;
+    const float h = ImGui::GetFontSize() * 6;
     const ImVec2 p = ImGui::GetCursorScreenPos();
     const float w = ImGui::GetContentRegionAvail().x;
     ImGui::Dummy(ImVec2(w, h));
