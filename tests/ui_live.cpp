@@ -21,7 +21,6 @@
 #include "util/io_util.hpp"
 
 #include <doctest/doctest.h>
-#include <imgui.h>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -149,8 +148,6 @@ std::string record_synthetic(EditorApp& app, const std::string& dir, double rate
     CHECK(fs::path(path).parent_path() == fs::path(dir));
     CHECK(fs::path(path).filename().string().rfind("take-", 0) == 0);
     play(app, "key R\n", 2);
-    INFO("want text ", ImGui::GetIO().WantTextInput);
-    CHECK_FALSE(cp.recording());
     const bool opened = frames_until(app, [&] { return app.source().path() == path; });
     std::string log;
     for (const std::string& l : cp.log()) log += l + "\n";

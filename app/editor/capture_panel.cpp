@@ -471,6 +471,7 @@ void CapturePanel::draw_live_view(render::Renderer& renderer, const render::Came
         if (!framed_ && !scene.figures.empty()) frame_live_camera(scene, camera);
         figures_.latency_ms = static_cast<double>(capture::steady_ns() - r.produced_ns) * 1e-6;
         figures_.shown_sequence = recorder_->latest_sequence();
+        figures_.shown_produced_ns = r.produced_ns;
         latency_ms_.push_back(figures_.latency_ms);
         if (latency_ms_.size() > 100000) latency_ms_.erase(latency_ms_.begin(), latency_ms_.begin() + 50000);
     }

@@ -86,6 +86,7 @@ struct LiveFigures {
     std::int64_t curve_skipped = 0;        ///< curve samples skipped because the UI was slow (never take frames)
     double latency_ms = 0;                 ///< source delivered -> shown by the UI (last UI frame)
     std::uint64_t shown_sequence = 0;      ///< the seqlock sequence of the frame shown
+    std::int64_t shown_produced_ns = 0;    ///< when the source delivered the frame shown (steady clock)
 };
 
 class CapturePanel {

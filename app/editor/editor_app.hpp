@@ -313,7 +313,8 @@ private:
     std::unique_ptr<CapturePanel> live_capture_;
     std::unique_ptr<AnyBodyPanel> anybody_panel_;
     int side_mode_ = 0;
-    struct AnglesKey {  // what the angles were solved for
+    bool live_tabs_ = false;  // the side panel's tabs are shown (a live panel was opened)
+    struct AnglesKey {        // what the angles were solved for
         std::vector<Segment> segments;
         int in = -1, out = -1, clip = -1;
         bool operator==(const AnglesKey&) const = default;

@@ -31,6 +31,9 @@ struct BenchArgs {
     std::string size = "1280x720";
     int frames = 600;  ///< UI frames timed while playing
     int curves = 5;
+    bool capture = false;   ///< --capture: recording synthetic frames instead (editor_bench_capture.cpp)
+    double capture_s = 10;  ///< seconds recorded per rate
+    std::vector<double> capture_rates{120, 1000};
 };
 
 double now_ms() {
@@ -108,12 +111,20 @@ std::vector<double> time_scrub(EditorApp& app, int steps) {
     return ms;
 }
 
+}  // namespace
+
+int run_bench_editor_capture(int w, int h, double seconds,
+                             const std::vector<double>& rates);  // editor_bench_capture.cpp
+
+namespace {
+
 int run_bench_editor(const BenchArgs& a) {
     int w = 1280, h = 720;
     if (std::sscanf(a.size.c_str(), "%dx%d", &w, &h) != 2 || w < 320 || h < 240) {
         std::fprintf(stderr, "rosemotion bench editor: --size %s: expected WxH\n", a.size.c_str());
         return 2;
     }
+    if (a.capture) return run_bench_editor_capture(w, h, a.capture_s, a.capture_rates);
     std::printf("rosemotion bench editor: %dx%d, headless host, %d curves\n", w, h, a.curves);
     {
         double start_ms = 0;
@@ -196,6 +207,15 @@ void add_bench_editor_command(CLI::App& bench, app::CommandRunner& run) {
         ->check(CLI::Range(10, 100000))
         ->capture_default_str();
     cmd->add_option("--curves", a->curves, "curves shown")->check(CLI::Range(0, 20))->capture_default_str();
+    cmd->add_flag("--capture", a->capture,
+                  "instead: record synthetic 120 Hz and 1 kHz from the capture panel while the UI scrubs and "
+                  "exports (drops, UI frame time, source-to-screen latency, capture-thread cost)");
+    cmd->add_option("--capture-seconds", a->capture_s, "seconds recorded per rate with --capture")
+        ->check(CLI::Range(1.0, 3600.0))
+        ->capture_default_str();
+    cmd->add_option("--capture-rates", a->capture_rates, "synthetic rates (Hz) with --capture")
+        ->check(CLI::Range(1.0, 5000.0))
+        ->capture_default_str();
     cmd->callback([&run, a] { run = [a] { return run_bench_editor(*a); }; });
 }
 

@@ -203,9 +203,9 @@ float EditorApp::draw_menu_bar() {
             ImGui::MenuItem("Orientation gizmo", nullptr, &viewport_->options().axes);
             ImGui::MenuItem("Joint labels", nullptr, &viewport_->options().labels);
             ImGui::MenuItem("Joint-angle curves", "C", &curves_shown_);
+            draw_live_menu();  // the capture and AnyBody panels (live_hooks.cpp)
             ImGui::EndMenu();
         }
-        draw_live_menu();
         if (ImGui::BeginMenu("Playback")) {
             if (ImGui::MenuItem(transport_.playing() ? "Pause" : "Play", "Space")) transport_.toggle_playing(*source_);
             if (ImGui::MenuItem("Previous frame", "Left")) transport_.step(-1, *source_);

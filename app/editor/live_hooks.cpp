@@ -56,9 +56,12 @@ void EditorApp::live_shortcuts() {
     if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) live_capture_->toggle_recording();
 }
 
-// The tabs at the top of the side panel; true when a live panel took it.
+// The tabs at the top of the side panel (once a live panel was chosen or a
+// source runs); true when a live panel took the panel.
 bool EditorApp::draw_live_side(const LayoutRects::Rect& r) {
     (void)r;
+    if (side_mode_ == 0 && !live_capture_->live() && !live_tabs_) return false;
+    live_tabs_ = true;
     const char* names[] = {"Inspector", "Capture", "AnyBody"};
     ImGui::PushStyleVar(ImGuiStyleVar_ItemSpacing, ImVec2(4, 4));
     for (int i = 0; i < 3; ++i) {
@@ -109,8 +112,9 @@ bool EditorApp::draw_live_viewport(const LayoutRects::Rect& r) {
     return true;
 }
 
+// Items of the View menu.
 void EditorApp::draw_live_menu() {
-    if (!ImGui::BeginMenu("Live")) return;
+    ImGui::Separator();
     if (ImGui::MenuItem("Capture panel", nullptr, side_mode_ == 1)) side_mode_ = side_mode_ == 1 ? 0 : 1;
     if (ImGui::MenuItem("AnyBody panel", nullptr, side_mode_ == 2)) side_mode_ = side_mode_ == 2 ? 0 : 2;
     ImGui::Separator();
@@ -122,7 +126,6 @@ void EditorApp::draw_live_menu() {
     }
     if (ImGui::MenuItem(live_capture_->recording() ? "Stop recording" : "Record", "R"))
         live_capture_->toggle_recording();
-    ImGui::EndMenu();
 }
 
 float EditorApp::results_height(float top_h) const { return anybody_panel_->has_plot() ? std::round(top_h * 0.3f) : 0; }
