@@ -610,3 +610,27 @@ TEST_CASE("ui anybody: without AnyBodyCon the files and the macro are written an
     ::setenv("PATH", path.c_str(), 1);
     ::setenv("HOME", home.c_str(), 1);
 }
+
+TEST_CASE("ui live: the takes folder, the AnyBody main file and AnyBodyCon are kept in the settings") {
+    const std::string dir = testutil::scratch_dir("ui-live-settings");
+    EditorSettings st;
+    st.settings_path = dir + "/settings.json";
+    HostOptions o;
+    o.time_step_s = kStep;
+    {
+        EditorApp app(make_headless_host(o), kPinch, st);
+        app.capture().folder = dir + "/my takes";
+        app.anybody().form.main = dir + "/HAND.Main.any";
+        app.anybody().form.con = "/opt/AnyBodyCon";
+        REQUIRE(app.frame());
+        REQUIRE(app.frame());
+    }
+    const EditorPrefs p = load_prefs(st.settings_path);
+    CHECK(p.capture_folder == dir + "/my takes");
+    CHECK(p.anybody_main == dir + "/HAND.Main.any");
+    CHECK(p.anybody_con == "/opt/AnyBodyCon");
+    EditorApp again(make_headless_host(o), kPinch, st);
+    CHECK(again.capture().folder == dir + "/my takes");
+    CHECK(again.anybody().form.main == dir + "/HAND.Main.any");
+    CHECK(again.anybody().form.con == "/opt/AnyBodyCon");
+}
