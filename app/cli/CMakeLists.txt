@@ -1,6 +1,5 @@
 # The `rosemotion` command line: argument parsing and printing over the engine.
 file(GLOB ROSEMOTION_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM ROSEMOTION_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/interpolation.cpp)  # in rosemotion_editor (the AnyBody panel)
 add_executable(rosemotion ${ROSEMOTION_CLI_SOURCES})
 target_include_directories(rosemotion PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rosemotion PRIVATE rosemotion_engine rosemotion_render rosemotion_capture rosemotion_bench rosemotion_editor CLI11::CLI11 rosemotion_warnings)

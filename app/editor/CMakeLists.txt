@@ -4,9 +4,6 @@
 # engine's readers (formats/input.hpp); the engine's editable take will
 # replace today's loading (motion_source.hpp is the seam).
 file(GLOB ROSEMOTION_EDITOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# The AnyBody panel makes the interpolation files with the code of `anybody
-# run --from` (app/cli/interpolation.cpp, built here; the CLI links it from here).
-list(APPEND ROSEMOTION_EDITOR_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../cli/interpolation.cpp)
 add_library(rosemotion_editor STATIC ${ROSEMOTION_EDITOR_SOURCES})
 # Headers as "editor/...". The CLI's folder for commands.hpp (edit_command.hpp
 # is included by the CLI only).

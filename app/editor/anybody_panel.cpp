@@ -3,8 +3,8 @@
 // (app/cli/cmd_anybody.cpp) with the same engine calls.
 #include "editor/anybody_panel.hpp"
 
+#include "anybody/interpolation_files.hpp"  // the interpolation files of `anybody run --from`
 #include "editor/angle_model.hpp"
-#include "interpolation.hpp"  // app/cli: the interpolation files of `anybody run --from`
 
 #include "formats/anyscript/anyscript_writer.hpp"
 #include "solve/solver.hpp"
@@ -55,7 +55,7 @@ bool AnyBodyPanel::write_inputs(const AnyBodyClip& clip, std::vector<std::string
     const fs::path interpol = main_path.parent_path() / "Model" / "InterpolVec";
 
     // 1. The files of the range, as convert / anybody run --from of the edit.
-    app::InterpolationRequest q;
+    InterpolationRequest q;
     q.in = clip.source;
     q.reference = form.reference;
     q.hand = form.hand;
@@ -64,7 +64,12 @@ bool AnyBodyPanel::write_inputs(const AnyBodyClip& clip, std::vector<std::string
     q.source_frames = clip.clip_frames;
     q.list_in = clip.list_in;
     q.list_out = clip.list_out;
-    app::InterpolationSet set = app::make_interpolation_files(q);
+    q.cache = clip.model->cache();
+    q.on_note = [this](const std::string& note) {  // the reader's and the solve's notes, first in the log
+        std::lock_guard<std::mutex> l(log_mutex_);
+        log_.push_back(note);
+    };
+    InterpolationSet set = make_interpolation_files(q);
     {
         CreatedDirectories made(interpol.string());
         write_files_together(interpol.string(), set.files);
