@@ -9,7 +9,7 @@ add_library(rosemotion_editor STATIC ${ROSEMOTION_EDITOR_SOURCES})
 # is included by the CLI only).
 target_include_directories(rosemotion_editor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli)
 target_link_libraries(rosemotion_editor
-  PUBLIC rosemotion_render rosemotion_imgui_backends rosemotion_engine CLI11::CLI11
+  PUBLIC rosemotion_render rosemotion_imgui_backends rosemotion_engine rosemotion_capture CLI11::CLI11
   PRIVATE rosemotion_warnings)
 target_compile_definitions(rosemotion_editor PRIVATE ROSEMOTION_SOURCE_ASSETS="${PROJECT_SOURCE_DIR}/assets"
   ROSEMOTION_VERSION="${PROJECT_VERSION}")
