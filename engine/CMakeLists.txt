@@ -29,8 +29,11 @@ target_compile_definitions(rosemotion_solve PRIVATE ROSEMOTION_SOURCE_ASSETS="${
 set_source_files_properties(${ROSEMOTION_ENGINE_DIR}/solve/solver.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
-rosemotion_engine_library(formats DIRS formats formats/bvh formats/leap formats/take formats/gltf formats/csv formats/anyscript
-  PUBLIC rosemotion_solve
+# Resampling, gap filling, zero-lag filtering of a take (docs/signals.md).
+rosemotion_engine_library(signal DIRS signal PUBLIC rosemotion_model)
+
+rosemotion_engine_library(formats DIRS formats formats/bvh formats/leap formats/take formats/gltf formats/csv formats/anyscript formats/opensim formats/c3d
+  PUBLIC rosemotion_solve rosemotion_signal
   PRIVATE nlohmann_json::nlohmann_json FastFloat::fast_float TinyGLTF::TinyGLTF ZLIB::ZLIB)
 target_compile_definitions(rosemotion_formats PRIVATE ROSEMOTION_VERSION="${PROJECT_VERSION}")
 # GCC 12.2 (Debian 12.2.0-14) at -O2/-O3: the SLP vectoriser drops the
@@ -46,8 +49,8 @@ rosemotion_engine_library(edit DIRS edit PUBLIC rosemotion_formats nlohmann_json
 
 # Everything without GL, window or USB, for the tools and tests that want it all.
 add_library(rosemotion_engine INTERFACE)
-target_link_libraries(rosemotion_engine INTERFACE rosemotion_edit rosemotion_anybody rosemotion_formats rosemotion_solve
-  rosemotion_model rosemotion_util)
+target_link_libraries(rosemotion_engine INTERFACE rosemotion_edit rosemotion_anybody rosemotion_formats rosemotion_signal
+  rosemotion_solve rosemotion_model rosemotion_util)
 
 # ---- capture: frame sources, the capture thread, USB presence -------------------
 # Its own library: it holds the USB, WebSocket and dlopen code.

@@ -16,6 +16,7 @@ debs=(
   libwebsockets-dev libusb-1.0-0-dev     # capture: Leap WebSocket client, USB presence of Leap sensors
   libimgui-dev libglfw3-dev libglm-dev  # editor: Dear ImGui 1.86 (core + backend sources), GLFW 3.3 window, GLM
   xvfb xauth                            # editor: the ui tests open the real window under xvfb-run
+  python3-scipy                         # signals: scipy.signal.filtfilt, the independent reference of the filter tests
 )
 # scripts/fuzz.sh only (ROSEMOTION_SETUP_FUZZ=1): clang with libFuzzer and its sanitizer runtimes.
 [ "${ROSEMOTION_SETUP_FUZZ:-0}" = 1 ] && debs+=(clang)

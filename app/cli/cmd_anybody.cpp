@@ -4,6 +4,7 @@
 // `results` (console logs, output files, .anydata.h5).
 #include "commands.hpp"
 #include "interpolation.hpp"
+#include "signal_args.hpp"
 
 #include "anybody/anybody_results.hpp"
 #include "anybody/anybody_run.hpp"
@@ -57,6 +58,7 @@ struct RunArgs {
     double fps = 0, timeout = 3600;
     bool dry_run = false, reference_given = false;
     std::string arm_estimate = "none";
+    SignalArgs signals;  // --resample, --filter, --max-gap with --from (docs/signals.md 5)
 };
 
 // The file name relative to `base` when it lies inside it, else absolute.
@@ -162,6 +164,7 @@ int place_interpolation_files(const RunArgs& a, const RunPlan& p) {
         InterpolationRequest q =
             interpolation_request(a.from, *mode, a.reference_given, a.hand, a.fps, p.first, p.last, a.range);
         q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
+        if (!signal_options(a.signals, false, q.signals)) return 2;
         InterpolationSet set = make_interpolation_files(q);
         files = std::move(set.files);
         files_said = a.from + ": " + set.summary + ", " + set.reference + " reference";
@@ -509,6 +512,7 @@ CLI::App* add_anybody_command(CLI::App& app, CommandRunner& run) {
         ->check(CLI::IsMember({"right", "left"}))
         ->capture_default_str();
     rc->add_flag("--dry-run", r->dry_run, "print what would be written and run, write and run nothing");
+    add_signal_options(rc, r->signals);
     rc->callback([&run, r, ref] {
         r->reference_given = ref->count() > 0;
         run = [r] { return run_run(*r); };

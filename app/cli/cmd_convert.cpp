@@ -3,13 +3,16 @@
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/input.hpp"
 #include "interpolation.hpp"
+#include "signal_args.hpp"
 
 #include "edit/edit_input.hpp"
 #include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
+#include "formats/c3d/c3d.hpp"
 #include "formats/csv/angles_csv.hpp"
 #include "formats/gltf/gltf.hpp"
+#include "formats/opensim/opensim.hpp"
 #include "formats/take/take_file.hpp"
 #include "solve/angles.hpp"
 #include "solve/solver.hpp"
@@ -59,6 +62,7 @@ struct ConvertArgs {
     double unit_scale = 0;  // metres per input length unit; 0: Leap mm, or the BVH guess
     std::string up = "auto";
     std::string arm_estimate = "none";  // without arm data: "none" (not measured) or "identity"
+    SignalArgs signals;                 // --resample, --filter, --max-gap (docs/signals.md 5)
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -133,7 +137,10 @@ void check_bvh_hand(const ConvertArgs& a, const Skeleton& skeleton) {
                                    "`rosemotion info` for the hands it has)");
 }
 
-enum class OutKind { Bvh, Csv, Anybody, Gltf };
+enum class OutKind { Bvh, Csv, Anybody, Gltf, Trc, Mot, C3d };
+
+// The formats that need uniform time (resampled at the median rate by default).
+bool needs_uniform(OutKind k) { return k == OutKind::Trc || k == OutKind::Mot || k == OutKind::C3d; }
 
 // The output format from --to or OUT's extension; nullopt (after the
 // message) when neither tells.
@@ -144,14 +151,21 @@ std::optional<OutKind> out_kind_of(const ConvertArgs& a) {
     if (ends_with(a.out, ".bvh")) return OutKind::Bvh;
     if (ends_with(a.out, ".csv")) return OutKind::Csv;
     if (lower_ext(a.out) == ".glb" || lower_ext(a.out) == ".gltf") return OutKind::Gltf;
-    print_error("cannot tell the output format of %s (use .bvh, .csv, .glb or .gltf, or --to bvh|csv|anybody)",
-                a.out.c_str());
+    if (lower_ext(a.out) == ".trc") return OutKind::Trc;
+    if (lower_ext(a.out) == ".mot") return OutKind::Mot;
+    if (lower_ext(a.out) == ".c3d") return OutKind::C3d;
+    print_error(
+        "cannot tell the output format of %s (use .bvh, .csv, .glb, .gltf, .trc, .mot or .c3d, or --to "
+        "bvh|csv|anybody)",
+        a.out.c_str());
     return std::nullopt;
 }
 
 // --to anybody: the interpolation files into the folder OUT.
-int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int last, std::optional<OpenedEdit>& edit) {
+int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int last, std::optional<OpenedEdit>& edit,
+                       const std::optional<SignalOptions>& signals) {
     InterpolationRequest q = interpolation_request(a.in, mode, a.reference_given, a.hand, a.fps, first, last, a.range);
+    q.signals = signals;
     q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
     if (edit) {
         q.store = edit->store;
@@ -204,10 +218,65 @@ int convert_bvh_input(const ConvertArgs& a, OutKind out_kind, const BvhReadResul
     return 0;
 }
 
+// .trc / .c3d (markers of every frame) and .mot (the solve's angles) from a
+// conditioned, uniform store (docs/opensim.md, docs/c3d.md).
+int convert_uniform(const ConvertArgs& a, OutKind out_kind, const FrameStore& store, const SolveOptions& opt) {
+    const double rate = store.info().declared_frame_rate;
+    auto cache = TrackCache::build(store);
+    if (out_kind == OutKind::Mot) {
+        SolveResult r = solve(*cache, all_source_frames(store.frames()), opt);
+        int filled = 0;
+        for (int sf : r.track.source_frames) {
+            const int h = store.find_hand(sf, opt.hand);
+            filled += h >= 0 && store.hand_filled(sf, h);
+        }
+        write_mot(a.out, r, rate, filled);
+        std::printf(
+            "%s: %d of %d frames solved (%s hand, %s reference, %.3f Hz, %d gap-filled) -> %s (OpenSim "
+            "Storage, %zu coordinates)\n",
+            a.in.c_str(), r.frames(), store.frames(), to_string(opt.hand), to_string(opt.reference), rate, filled,
+            a.out.c_str(), mot_coordinates().size());
+        return 0;
+    }
+    std::vector<HandType> sides;
+    if (out_kind == OutKind::Trc) {
+        sides.push_back(opt.hand);
+    } else {
+        for (HandType s : {HandType::Right, HandType::Left})
+            if (cache->rows(s) > 0) sides.push_back(s);
+    }
+    for (HandType s : sides)
+        if (cache->rows(s) == 0) throw InputError(a.in, std::string("no frame has a ") + to_string(s) + " hand");
+    if (sides.empty()) throw InputError(a.in, "no frame has a hand");
+    const MarkerTable t = marker_table(store, *cache, sides, rate);
+    int missing = 0;
+    for (std::uint8_t v : t.valid) missing += v == 0;
+    try {
+        if (out_kind == OutKind::Trc)
+            write_trc(a.out, t);
+        else
+            write_c3d(a.out, t);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(a.in, e.what());
+    }
+    std::printf("%s: %d frames at %.3f Hz, %d markers (%d missing values) -> %s (%s, mm)\n", a.in.c_str(), t.frames,
+                rate, t.markers(), missing, a.out.c_str(), out_kind == OutKind::Trc ? "OpenSim TRC" : "C3D");
+    return 0;
+}
+
 // A recording, take or edit: the store's frames solved, then BVH, CSV or glTF.
 int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const FrameStore> store,
-                   std::vector<int> frames, const SolveOptions& opt) {
+                   std::vector<int> frames, const SolveOptions& opt, bool conditioned = false) {
     for (auto& w : store->info().warnings) std::fprintf(stderr, "note: %s\n", w.c_str());
+    if (needs_uniform(out_kind)) return convert_uniform(a, out_kind, *store, opt);
+    // Per source frame: the solved hand was gap-filled (the CSV's `filled`
+    // column, docs/signals.md 4), kept when the store was conditioned.
+    std::vector<std::uint8_t> filled_of_frame;
+    if (conditioned)
+        for (int f = 0; f < store->frames(); ++f) {
+            const int h = store->find_hand(f, opt.hand);
+            filled_of_frame.push_back(h >= 0 && store->hand_filled(f, h) ? 1 : 0);
+        }
     // Peak memory (goal: <= 300 MB for a 10-minute 120 Hz take to BVH): the
     // store is released once the cache is built; the BVH is streamed from
     // the solve (no Motion, no whole text); a CSV's table replaces the solve
@@ -239,8 +308,10 @@ int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const
     if (out_kind == OutKind::Bvh) {
         write_solved_bvh(a.out, r, channels);  // streamed: values and text a block of frames at a time
     } else {
-        const JointAngles angles =
+        JointAngles angles =
             angles_of(r, a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured);
+        if (conditioned)
+            for (int sf : r.track.source_frames) angles.filled.push_back(filled_of_frame[static_cast<std::size_t>(sf)]);
         r = SolveResult{};
         cache.reset();
         write_angles_csv(a.out, angles);
@@ -254,6 +325,14 @@ int run_convert(ConvertArgs a) {
     const std::optional<OutKind> kind = out_kind_of(a);
     if (!kind) return 2;
     const OutKind out_kind = *kind;
+    std::optional<SignalOptions> signals;
+    if (!signal_options(a.signals, needs_uniform(out_kind), signals)) return 2;
+    if (needs_uniform(out_kind) && (a.fps > 0 || !a.range.empty()) && out_kind != OutKind::Mot) {
+        print_error(
+            "--fps and --range do not apply to .trc or .c3d output (every frame at a uniform rate; use "
+            "--resample HZ)");
+        return 2;
+    }
     if (out_kind != OutKind::Gltf && (a.skeleton_only || a.unit_scale > 0 || a.up != "auto")) {
         print_error("--skeleton-only, --unit-scale and --up apply to glTF output (.glb or .gltf) only");
         return 2;
@@ -285,7 +364,14 @@ int run_convert(ConvertArgs a) {
             a.reference.c_str());
         return 2;
     }
-    if (out_kind == OutKind::Anybody) return convert_to_anybody(a, *mode, first, last, edit);
+    if (signals && edit) {
+        print_error(
+            "%s: --resample, --filter, --max-gap and .trc/.mot/.c3d output are not available for an edit "
+            "yet (convert its source recording)",
+            a.in.c_str());
+        return 2;
+    }
+    if (out_kind == OutKind::Anybody) return convert_to_anybody(a, *mode, first, last, edit, signals);
     SolveOptions opt;
     opt.reference = *mode;
     opt.hand = a.hand == "left" ? HandType::Left : HandType::Right;
@@ -303,10 +389,25 @@ int run_convert(ConvertArgs a) {
         edit.reset();  // the store and the frame list are all the export needs
         return convert_frames(a, out_kind, std::move(store), std::move(frames), opt);
     }
-    if (file_is_take(a.in)) return convert_frames(a, out_kind, read_frame_store(a.in), {}, opt);
-    LoadedInput in = load_input(a.in);
-    if (in.kind == InputKind::Bvh) return convert_bvh_input(a, out_kind, *in.bvh, first, last);
-    return convert_frames(a, out_kind, FrameStore::from_take(std::move(*in.take)), {}, opt);
+    std::shared_ptr<const FrameStore> store;
+    if (file_is_take(a.in)) {
+        store = read_frame_store(a.in);
+    } else {
+        LoadedInput in = load_input(a.in);
+        if (in.kind == InputKind::Bvh) {
+            if (signals) {
+                print_error(
+                    "%s: --resample, --filter, --max-gap and .trc/.mot/.c3d output need a recording or take "
+                    "(a BVH holds angles, not the tracked hand)",
+                    a.in.c_str());
+                return 2;
+            }
+            return convert_bvh_input(a, out_kind, *in.bvh, first, last);
+        }
+        store = FrameStore::from_take(std::move(*in.take));
+    }
+    if (signals) store = apply_signals(*store, *signals);
+    return convert_frames(a, out_kind, std::move(store), {}, opt, signals.has_value());
 }
 
 }  // namespace
@@ -322,7 +423,8 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
         ->required();
     cmd->add_option("OUT", a->out,
                     "output file (the extension picks the format: .bvh, .csv, .glb, or .gltf with a "
-                    ".bin of the same stem beside it) or, with --to anybody, a folder")
+                    ".bin of the same stem beside it, .trc OpenSim markers, .mot OpenSim coordinates, .c3d points) "
+                    "or, with --to anybody, a folder")
         ->required();
     cmd->add_option("--to", a->to,
                     "output format: bvh, csv or anybody (Finger1..5, Wrist, Elbow, TimeSeries and "
@@ -363,6 +465,7 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
                     "(auto: Y unless a body's head lies along +Z)")
         ->check(CLI::IsMember({"auto", "y", "z"}))
         ->capture_default_str();
+    add_signal_options(cmd, a->signals);
     cmd->callback([&run, a, reference, hand] {
         a->reference_given = reference->count() > 0;
         a->hand_given = hand->count() > 0;

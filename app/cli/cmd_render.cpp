@@ -1,6 +1,7 @@
 // `rosemotion render`: the command-line face of render_job.cpp.
 #include "commands.hpp"
 #include "render_job.hpp"
+#include "signal_args.hpp"
 
 #include <memory>
 
@@ -13,6 +14,7 @@ void add_render_command(CLI::App& app, CommandRunner& run) {
         "or a contact sheet");
     auto a = std::make_shared<RenderArgs>();
     auto frame = std::make_shared<int>(0);
+    auto signals = std::make_shared<SignalArgs>();
     auto time = std::make_shared<double>(0);
     cmd->add_option("IN", a->input, "Leap recording (.json, .json.lz, JSON lines), take or BVH file")->required();
     auto* o_frame = cmd->add_option("--frame", *frame, "draw frame N (1-based)");
@@ -48,10 +50,14 @@ void add_render_command(CLI::App& app, CommandRunner& run) {
     cmd->add_flag("--no-axes", a->no_axes, "no orientation gizmo");
     cmd->add_flag("--no-antialias", a->no_antialias, "hard edges (a little faster)");
     cmd->add_flag("--quiet", a->quiet, "print nothing on success");
-    cmd->callback([&run, a, frame, time, o_frame, o_time] {
+    add_signal_options(cmd, *signals);
+    cmd->callback([&run, a, frame, time, o_frame, o_time, signals] {
         if (o_frame->count()) a->frame = *frame;
         if (o_time->count()) a->time_s = *time;
-        run = [a] { return run_render(*a); };
+        run = [a, signals] {
+            if (!signal_options(*signals, false, a->signals)) return 2;
+            return run_render(*a);
+        };
     });
 }
 

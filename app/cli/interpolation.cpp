@@ -1,4 +1,5 @@
 #include "interpolation.hpp"
+#include "signal_args.hpp"
 
 #include "formats/input.hpp"
 
@@ -81,9 +82,19 @@ SolvedInput solve_input(const InterpolationRequest& q, LoadedInput& in) {
 }
 }  // namespace
 
-InterpolationSet make_interpolation_files(const InterpolationRequest& q) {
+InterpolationSet make_interpolation_files(const InterpolationRequest& request) {
     LoadedInput in;
-    if (!q.store) in = load_input(q.in);
+    InterpolationRequest conditioned;
+    if (!request.store) in = load_input(request.in);
+    if (request.signals) {
+        if (request.store || in.kind == InputKind::Bvh)
+            throw InputError(request.in,
+                             "--resample, --filter and --max-gap need a recording or take (not a BVH or an edit)");
+        conditioned = request;
+        conditioned.store = apply_signals(*FrameStore::from_take(std::move(*in.take)), *request.signals);
+        conditioned.source_frames = all_source_frames(conditioned.store->frames());
+    }
+    const InterpolationRequest& q = request.signals ? conditioned : request;
     InterpolationSet set;
     InterpolationHeader h;
     h.source = q.in;

@@ -6,11 +6,13 @@
 #include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
+#include "signal/conditioning.hpp"
 #include "solve/angles.hpp"
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,9 @@ struct InterpolationRequest {
     int list_in = 0, list_out = -1;  ///< the in/out positions in source_frames (SolveOptions)
     /// Without arm data: wrist/elbow not measured (neutral posture) or the identity-arm estimate.
     ArmEstimate arm = ArmEstimate::NotMeasured;
+    /// --resample / --filter / --max-gap (docs/signals.md 5): a recording or
+    /// take is conditioned before the solve (not a BVH, not an edit).
+    std::optional<SignalOptions> signals;
 };
 
 /// The request from the command-line words both commands share.

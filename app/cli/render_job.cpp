@@ -2,6 +2,7 @@
 // and what they print. Scene building, framing, frame choice and the sheet
 // layout are the engine's (render/scene_builder.hpp), shared with the editor.
 #include "render_job.hpp"
+#include "signal_args.hpp"
 
 #include "edit/edit_input.hpp"
 #include "formats/input.hpp"
@@ -82,7 +83,22 @@ struct Plan {
     ViewOptions view;
 };
 
-Animation load_animation(const std::string& path) {
+Animation load_animation(const std::string& path, const std::optional<SignalOptions>& signals = std::nullopt) {
+    if (signals) {  // docs/signals.md 5: a recording or take, conditioned
+        if (file_is_edit(path))
+            throw InputError(path, "--resample, --filter and --max-gap are not available for an edit yet");
+        std::shared_ptr<const FrameStore> store;
+        if (file_is_take(path)) {
+            store = read_frame_store(path);
+        } else {
+            LoadedInput in = load_input(path);
+            if (in.is_bvh()) throw InputError(path, "--resample, --filter and --max-gap need a recording or take");
+            store = FrameStore::from_take(std::move(*in.take));
+        }
+        store = apply_signals(*store, *signals);
+        for (auto& w : store->info().warnings) std::fprintf(stderr, "note: %s\n", w.c_str());
+        return Animation::from_store(std::move(store));
+    }
     // An edit: its current clip's in/out range (frame 1 = the clip's in point).
     if (file_is_edit(path)) {
         OpenedEdit e = open_edit_input(path);
@@ -284,7 +300,7 @@ int run_render(const RenderArgs& a) {
     if (int rc = parse_view_args(a, plan)) return rc;
     if (a.out.empty()) return usage("--out is required%s", "");
 
-    SceneInputs in{load_animation(a.input), std::nullopt};
+    SceneInputs in{load_animation(a.input, a.signals), std::nullopt};
     if (in.main.frames() == 0) throw InputError(a.input, "has no frames to draw");
     if (plan.view.ghost == GhostSource::Animation) in.ghost = load_animation(a.ghost);
     if (!a.trail.empty() && !in.main.has_joint(a.trail)) {

@@ -4,6 +4,7 @@
 
 #include "render/animation.hpp"
 #include "render/camera.hpp"
+#include "signal/conditioning.hpp"
 
 #include <optional>
 #include <string>
@@ -29,6 +30,9 @@ struct RenderArgs {
     bool labels = false, no_grid = false, no_axes = false, caption = false, quiet = false;
     bool no_antialias = false;
     int png_level = 2;
+    /// --resample / --filter / --max-gap: the recording or take is
+    /// conditioned before it is drawn (docs/signals.md 5); not for a BVH or an edit.
+    std::optional<SignalOptions> signals;
 };
 
 /// Validates the arguments, loads the input and writes the picture(s).

@@ -11,8 +11,9 @@ static_assert(std::is_trivially_copyable_v<Hand>, "FrameStore keeps Hands in one
 
 namespace {
 
-std::uint8_t flags_of(HandType type, bool fingers, bool arm) {
-    return static_cast<std::uint8_t>((type == HandType::Right ? 1 : 0) | (fingers ? 2 : 0) | (arm ? 4 : 0));
+std::uint8_t flags_of(HandType type, bool fingers, bool arm, bool filled = false) {
+    return static_cast<std::uint8_t>((type == HandType::Right ? 1 : 0) | (fingers ? 2 : 0) | (arm ? 4 : 0) |
+                                     (filled ? 8 : 0));
 }
 
 }  // namespace
@@ -46,7 +47,8 @@ void FrameStore::Builder::add(const TakeFrameRecord& header, const TakeHandRecor
     s.frames_.push_back(e);
     for (int i = 0; i < count; ++i) {
         const TakeHandRecord& r = hands[i];
-        s.hand_flags_.push_back(flags_of(r.type == 0 ? HandType::Left : HandType::Right, r.flags & 1, r.flags & 2));
+        s.hand_flags_.push_back(
+            flags_of(r.type == 0 ? HandType::Left : HandType::Right, r.flags & 1, r.flags & 2, r.flags & 8));
         if (s.precision_ == Precision::Float)
             s.float_hands_.push_back(r);
         else
@@ -72,7 +74,7 @@ void FrameStore::Builder::add(const Frame& frame) {
                  static_cast<std::uint8_t>(frame.hands.size())};
     s.frames_.push_back(e);
     for (const Hand& h : frame.hands) {
-        s.hand_flags_.push_back(flags_of(h.type, h.has_fingers, h.has_arm));
+        s.hand_flags_.push_back(flags_of(h.type, h.has_fingers, h.has_arm, h.filled));
         s.double_hands_.push_back(h);
     }
 }
@@ -104,6 +106,7 @@ HandType FrameStore::hand_type(int f, int h) const {
 }
 bool FrameStore::hand_has_fingers(int f, int h) const { return (hand_flags_[hand_index(f, h)] & 2) != 0; }
 bool FrameStore::hand_has_arm(int f, int h) const { return (hand_flags_[hand_index(f, h)] & 4) != 0; }
+bool FrameStore::hand_filled(int f, int h) const { return (hand_flags_[hand_index(f, h)] & 8) != 0; }
 
 double FrameStore::confidence(int f, int h) const {
     std::size_t i = hand_index(f, h);

@@ -80,6 +80,8 @@ public:
     HandType hand_type(int f, int h) const;
     bool hand_has_fingers(int f, int h) const;
     bool hand_has_arm(int f, int h) const;
+    /// Made by gap filling (Hand::filled), not measured.
+    bool hand_filled(int f, int h) const;
     double confidence(int f, int h) const;
     std::int64_t hand_id(int f, int h) const;
     /// Index within frame f of the first hand of `side` with fingers (the
@@ -123,7 +125,7 @@ private:
     template <class T>
     using Array = std::vector<T, HugePageAllocator<T>>;
     Array<FrameEntry> frames_;
-    Array<std::uint8_t> hand_flags_;     // bit 0 right hand, bit 1 has fingers, bit 2 has arm
+    Array<std::uint8_t> hand_flags_;     // bit 0 right hand, bit 1 has fingers, bit 2 has arm, bit 3 filled
     Array<TakeHandRecord> float_hands_;  // Precision::Float
     Array<Hand> double_hands_;           // Precision::Double
 };

@@ -64,6 +64,7 @@ struct Hand {
     Digit digits[5];          ///< indexed by Finger
     bool has_fingers = true;  ///< false: the source gave no digits for this hand ("no fingers")
     bool has_arm = false;     ///< false: `arm` is meaningless (pre-2.1 services)
+    bool filled = false;      ///< made by gap filling (docs/signals.md 4), not measured
     Arm arm;
 };
 

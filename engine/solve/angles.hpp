@@ -22,6 +22,10 @@ struct JointAngles {
     /// the CSV leaves those cells empty, the AnyBody Wrist and Elbow files
     /// hold the neutral posture there. Empty: every frame measured.
     std::vector<std::uint8_t> arm_measured;
+    /// Per frame: 1 where the solved hand was made by gap filling
+    /// (docs/signals.md 4); non-empty after conditioning, when the CSV gets
+    /// a `filled` column. Empty: no conditioning, no column.
+    std::vector<std::uint8_t> filled;
     bool wrist_measured(int f) const { return arm_measured.empty() || arm_measured[static_cast<std::size_t>(f)] != 0; }
 
     int frames() const { return static_cast<int>(times_s.size()); }

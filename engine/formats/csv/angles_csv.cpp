@@ -28,7 +28,9 @@ std::string format_angles_csv(const JointAngles& a) {
         out += "# no arm data in " + std::to_string(unmeasured) + " of " + std::to_string(a.frames()) +
                " frames: their elbow and wrist (hand) angles are not measured and left empty (--arm-estimate "
                "identity writes the original program's estimate; docs/skeleton.md 6.1)\n";
-    out += "frame,time_s,joint,x_deg,y_deg,z_deg\n";
+    // docs/signals.md 4: after gap filling, a last column says which frames were filled.
+    const bool with_filled = !a.filled.empty();
+    out += with_filled ? "frame,time_s,joint,x_deg,y_deg,z_deg,filled\n" : "frame,time_s,joint,x_deg,y_deg,z_deg\n";
     out.reserve(out.size() + static_cast<std::size_t>(a.frames()) * a.joints.size() * 64);
     for (int f = 0; f < a.frames(); ++f) {
         std::string prefix = std::to_string(f + 1) + ",";  // 1-based (docs/angles.md 6)
@@ -37,8 +39,11 @@ std::string format_angles_csv(const JointAngles& a) {
         for (std::size_t j = 0; j < a.joints.size(); ++j) {
             out += prefix;
             out += a.joints[j];
+            const char* filled = !with_filled ? "" : (a.filled[static_cast<std::size_t>(f)] ? ",1" : ",0");
             if ((j == 1 || j == 2) && !a.wrist_measured(f)) {  // the elbow and hand nodes (docs/skeleton.md 3.1)
-                out += ",,,\n";
+                out += ",,,";
+                out += filled;
+                out += '\n';
                 continue;
             }
             const double* v = a.at(f, static_cast<int>(j));
@@ -46,6 +51,7 @@ std::string format_angles_csv(const JointAngles& a) {
                 out += ',';
                 append_fixed(out, v[k], 9);
             }
+            out += filled;
             out += '\n';
         }
     }

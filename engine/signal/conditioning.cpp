@@ -1,0 +1,459 @@
+// Resampling, gap filling and filtering of a take (conditioning.hpp;
+// docs/signals.md 2-4).
+#include "signal/conditioning.hpp"
+
+#include "util/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace rosemotion {
+
+namespace {
+
+// Channel layout of one hand sample (conditioning.hpp): positions first
+// (the residual analysis uses them), then other vectors and scalars, then
+// the 21 quaternions (arm, then the 20 bones thumb..pinky, metacarpal..distal).
+constexpr int kPositions = 132, kLinear = 166, kRotations = 21, kChannels = kLinear + 4 * kRotations;
+
+void put(double*& o, Vec3 v) {
+    *o++ = v.x;
+    *o++ = v.y;
+    *o++ = v.z;
+}
+Vec3 take3(const double*& i) {
+    Vec3 v{i[0], i[1], i[2]};
+    i += 3;
+    return v;
+}
+
+void put_quat(double*& o, const Mat3& legacy, bool left) {
+    Mat3 m = legacy;
+    if (left)
+        for (int r = 0; r < 3; ++r) m.m[r][0] = -m.m[r][0];  // proper rotation
+    double q[4];
+    basis_to_quat(m, q);
+    for (double v : q) *o++ = v;
+}
+
+void pack_hand(const Hand& h, double* out) {
+    double* o = out;
+    put(o, h.palm.position);
+    put(o, h.palm.stabilized_position);
+    put(o, h.arm.elbow);
+    put(o, h.arm.wrist);
+    for (const Digit& d : h.digits)
+        for (const Bone& b : d.bones) {
+            put(o, b.prev_joint);
+            put(o, b.next_joint);
+        }
+    put(o, h.palm.velocity);
+    put(o, h.palm.normal);
+    put(o, h.palm.direction);
+    for (double s : {h.palm.width_mm, h.arm.width_mm, h.confidence, h.pinch_strength, h.grab_strength}) *o++ = s;
+    for (const Digit& d : h.digits)
+        for (const Bone& b : d.bones) *o++ = b.width_mm;
+    const bool left = h.type == HandType::Left;
+    put_quat(o, h.arm.basis, left);
+    for (const Digit& d : h.digits)
+        for (const Bone& b : d.bones) put_quat(o, b.basis, left);
+}
+
+Mat3 get_basis(const double*& i, bool left) {
+    const double* q = i;
+    i += 4;
+    return quat_to_legacy_basis(q[0], q[1], q[2], q[3], left);
+}
+
+// The values of a sample into a hand whose id, type and flags are set.
+void unpack_hand(const double* in, Hand& h) {
+    const double* i = in;
+    h.palm.position = take3(i);
+    h.palm.stabilized_position = take3(i);
+    h.arm.elbow = take3(i);
+    h.arm.wrist = take3(i);
+    for (Digit& d : h.digits)
+        for (Bone& b : d.bones) {
+            b.prev_joint = take3(i);
+            b.next_joint = take3(i);
+        }
+    h.palm.velocity = take3(i);
+    const Vec3 n = take3(i), dir = normalized(take3(i));
+    h.palm.direction = dir;
+    h.palm.normal = normalized(n - dot(n, dir) * dir);
+    h.palm.width_mm = *i++;
+    h.arm.width_mm = *i++;
+    h.confidence = *i++;
+    h.pinch_strength = *i++;
+    h.grab_strength = *i++;
+    for (Digit& d : h.digits)
+        for (Bone& b : d.bones) b.width_mm = *i++;
+    const bool left = h.type == HandType::Left;
+    h.arm.basis = get_basis(i, left);
+    for (Digit& d : h.digits)
+        for (Bone& b : d.bones) b.basis = get_basis(i, left);
+}
+
+// What is not interpolated: taken from the nearer sample.
+struct SampleMeta {
+    std::int64_t id;
+    HandType type;
+    bool has_fingers, has_arm;
+    bool extended[5];
+};
+
+struct SideSamples {
+    std::vector<double> t;  // seconds from the take's first frame
+    std::vector<double> v;  // samples x kChannels
+    std::vector<int> frame, hand;
+    std::vector<SampleMeta> meta;
+    int size() const { return static_cast<int>(t.size()); }
+    const double* at(int i) const { return v.data() + static_cast<std::size_t>(i) * kChannels; }
+};
+
+SideSamples gather(const FrameStore& s, HandType side) {
+    SideSamples out;
+    const std::int64_t t0 = s.timestamp_us(0);
+    for (int f = 0; f < s.frames(); ++f) {
+        const int h = s.find_hand(f, side);
+        if (h < 0) continue;
+        const double t = (s.timestamp_us(f) - t0) * 1e-6;
+        if (!out.t.empty() && t <= out.t.back()) continue;  // not after the previous sample: skipped
+        const Hand hand = s.hand(f, h);
+        out.t.push_back(t);
+        out.frame.push_back(f);
+        out.hand.push_back(h);
+        SampleMeta m{hand.id, hand.type, hand.has_fingers, hand.has_arm, {}};
+        for (int d = 0; d < 5; ++d) m.extended[d] = hand.digits[d].extended;
+        out.meta.push_back(m);
+        const std::size_t at = out.v.size();
+        out.v.resize(at + kChannels);
+        pack_hand(hand, out.v.data() + at);
+        if (out.t.size() > 1) {  // one hemisphere along the take
+            double* q = out.v.data() + at + kLinear;
+            const double* p = q - kChannels;
+            for (int r = 0; r < kRotations; ++r, q += 4, p += 4)
+                if (q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3] < 0)
+                    for (int c = 0; c < 4; ++c) q[c] = -q[c];
+        }
+    }
+    return out;
+}
+
+void slerp(const double* a, const double* b, double s, double* out) {
+    double d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+    double wa = 1 - s, wb = s;
+    if (d < 0.9995) {
+        const double th = std::acos(std::clamp(d, -1.0, 1.0)), st = std::sin(th);
+        wa = std::sin((1 - s) * th) / st;
+        wb = std::sin(s * th) / st;
+    }
+    double n = 0;
+    for (int c = 0; c < 4; ++c) {
+        out[c] = wa * a[c] + wb * b[c];
+        n += out[c] * out[c];
+    }
+    n = std::sqrt(n);
+    for (int c = 0; c < 4; ++c) out[c] /= n;
+}
+
+// One output series of a side: values, presence and provenance per frame.
+struct SideOutput {
+    std::vector<double> v;  // frames x kChannels
+    std::vector<std::uint8_t> present, filled;
+    std::vector<int> sample;   // exact source sample, or -1 (interpolated)
+    std::vector<int> nearest;  // sample whose meta the frame takes
+};
+
+struct Grid {
+    std::vector<double> t;  // seconds from the first source frame
+    std::vector<std::int64_t> us;
+};
+
+// Cubic Hermite over [i, i+1] at s in [0, 1], tangents from the neighbours
+// within the fill limit (one-sided at the ends of a run).
+void hermite(const SideSamples& S, int i, double s, double max_gap, double* out) {
+    const double h1 = S.t[i + 1] - S.t[i];
+    const bool has0 = i > 0 && S.t[i] - S.t[i - 1] <= max_gap;
+    const bool has2 = i + 2 < S.size() && S.t[i + 2] - S.t[i + 1] <= max_gap;
+    const double h0 = has0 ? S.t[i] - S.t[i - 1] : 0, h2 = has2 ? S.t[i + 2] - S.t[i + 1] : 0;
+    const double s2 = s * s, s3 = s2 * s;
+    const double c00 = 2 * s3 - 3 * s2 + 1, c10 = s3 - 2 * s2 + s, c01 = -2 * s3 + 3 * s2, c11 = s3 - s2;
+    const double *p0 = has0 ? S.at(i - 1) : nullptr, *p1 = S.at(i), *p2 = S.at(i + 1),
+                 *p3 = has2 ? S.at(i + 2) : nullptr;
+    for (int c = 0; c < kLinear; ++c) {
+        const double d12 = (p2[c] - p1[c]) / h1;
+        const double m1 = has0 ? (d12 * h0 + (p1[c] - p0[c]) / h0 * h1) / (h0 + h1) : d12;
+        const double m2 = has2 ? (d12 * h2 + (p3[c] - p2[c]) / h2 * h1) / (h1 + h2) : d12;
+        out[c] = c00 * p1[c] + c10 * h1 * m1 + c01 * p2[c] + c11 * h1 * m2;
+    }
+    for (int r = 0; r < kRotations; ++r) slerp(p1 + kLinear + 4 * r, p2 + kLinear + 4 * r, s, out + kLinear + 4 * r);
+}
+
+SideOutput resample_side(const SideSamples& S, const Grid& g, double max_gap, double hole, int& gaps_kept) {
+    const std::size_t n = g.t.size();
+    SideOutput o;
+    o.v.assign(n * kChannels, 0.0);
+    o.present.assign(n, 0);
+    o.filled.assign(n, 0);
+    o.sample.assign(n, -1);
+    o.nearest.assign(n, -1);
+    int i = 0, last_gap = -1;
+    constexpr double kSame = 0.5e-6;  // half a microsecond: the same instant
+    for (std::size_t k = 0; k < n && S.size() > 0; ++k) {
+        const double T = g.t[k];
+        while (i + 1 < S.size() && S.t[i + 1] <= T + kSame) ++i;
+        double* out = o.v.data() + k * kChannels;
+        if (std::abs(T - S.t[i]) < kSame) {
+            std::copy_n(S.at(i), kChannels, out);
+            o.present[k] = 1;
+            o.sample[k] = o.nearest[k] = i;
+            continue;
+        }
+        if (T < S.t[i] || i + 1 >= S.size()) continue;  // before the first or after the last sample
+        const double h = S.t[i + 1] - S.t[i];
+        if (h > max_gap) {
+            if (last_gap != i) ++gaps_kept;
+            last_gap = i;
+            continue;
+        }
+        const double s = (T - S.t[i]) / h;
+        hermite(S, i, s, max_gap, out);
+        o.present[k] = 1;
+        o.filled[k] = h > hole ? 1 : 0;
+        o.nearest[k] = s <= 0.5 ? i : i + 1;
+    }
+    return o;
+}
+
+// Filters each run of present frames; runs not longer than the filter's
+// padding stay raw (counted). Quaternions are re-normalised.
+int filter_side(SideOutput& o, const IirFilter& f) {
+    const int n = static_cast<int>(o.present.size());
+    int raw = 0;
+    for (int a = 0; a < n;) {
+        if (!o.present[static_cast<std::size_t>(a)]) {
+            ++a;
+            continue;
+        }
+        int b = a;
+        while (b < n && o.present[static_cast<std::size_t>(b)]) ++b;
+        if (b - a > f.pad_length()) {
+            double* base = o.v.data() + static_cast<std::size_t>(a) * kChannels;
+            filtfilt_columns(f, base, b - a, kChannels, kChannels);
+            for (int k = a; k < b; ++k) {
+                double* q = o.v.data() + static_cast<std::size_t>(k) * kChannels + kLinear;
+                for (int r = 0; r < kRotations; ++r, q += 4) {
+                    const double nq = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+                    for (int c = 0; c < 4; ++c) q[c] /= nq;
+                }
+                o.sample[static_cast<std::size_t>(k)] = -1;  // no longer the source's values
+            }
+        } else {
+            ++raw;
+        }
+        a = b;
+    }
+    return raw;
+}
+
+// The longest run of present frames of either side: [first, last).
+std::pair<const SideOutput*, std::pair<int, int>> longest_run(const SideOutput* sides) {
+    std::pair<const SideOutput*, std::pair<int, int>> best{nullptr, {0, 0}};
+    for (int s = 0; s < 2; ++s) {
+        const int n = static_cast<int>(sides[s].present.size());
+        for (int a = 0; a < n;) {
+            int b = a;
+            while (b < n && sides[s].present[static_cast<std::size_t>(b)]) ++b;
+            if (b - a > best.second.second - best.second.first) best = {&sides[s], {a, b}};
+            a = b + 1;
+        }
+    }
+    return best;
+}
+
+double median_interval_s(const FrameStore& s) {
+    std::vector<double> d;
+    for (int f = 1; f < s.frames(); ++f) d.push_back((s.timestamp_us(f) - s.timestamp_us(f - 1)) * 1e-6);
+    if (d.empty()) return 0;
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return d[d.size() / 2];
+}
+
+Grid make_grid(const FrameStore& s, double rate_hz) {
+    Grid g;
+    const std::int64_t t0 = s.timestamp_us(0);
+    if (rate_hz <= 0) {
+        for (int f = 0; f < s.frames(); ++f) {
+            g.us.push_back(s.timestamp_us(f));
+            g.t.push_back((s.timestamp_us(f) - t0) * 1e-6);
+        }
+        return g;
+    }
+    const double span = (s.timestamp_us(s.frames() - 1) - t0) * 1e-6;
+    for (std::int64_t k = 0;; ++k) {
+        const double t = static_cast<double>(k) / rate_hz;
+        if (t > span + 1e-9) break;
+        g.t.push_back(t);
+        g.us.push_back(t0 + std::llround(static_cast<double>(k) * 1e6 / rate_hz));
+    }
+    return g;
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, f, a, b, c);
+    return buf;
+}
+
+}  // namespace
+
+double median_rate_hz(const FrameStore& store) {
+    const double d = median_interval_s(store);
+    return d > 0 ? 1.0 / d : 0.0;
+}
+
+namespace {
+
+// The frames of the conditioned store from the two sides' series.
+std::shared_ptr<const FrameStore> assemble(const FrameStore& s, const Grid& g, const SideOutput* sides,
+                                           const SideSamples* samples, double rate_hz, TakeInfo info) {
+    FrameStore::Builder b(FrameStore::Precision::Double);
+    b.reserve(g.t.size(), g.t.size() * 2);
+    b.set_info(std::move(info));
+    int src = 0;  // the source frame at or before the output time (host times, ids)
+    for (std::size_t k = 0; k < g.t.size(); ++k) {
+        while (src + 1 < s.frames() && s.timestamp_us(src + 1) <= g.us[k]) ++src;
+        Frame fr;
+        fr.timestamp_us = g.us[k];
+        if (rate_hz > 0) {
+            fr.id = static_cast<std::int64_t>(k) + 1;
+            fr.frame_rate = rate_hz;
+            fr.host_time_us = s.host_time_us(src) != 0 ? s.host_time_us(src) + (g.us[k] - s.timestamp_us(src)) : 0;
+        } else {
+            fr.id = s.frame_id(static_cast<int>(k));
+            fr.frame_rate = s.frame_rate(static_cast<int>(k));
+            fr.host_time_us = s.host_time_us(static_cast<int>(k));
+        }
+        for (int side = 0; side < 2; ++side) {
+            const SideOutput& o = sides[side];
+            if (!o.present[k]) continue;
+            const SideSamples& S = samples[side];
+            const int exact = o.sample[k];
+            Hand h;
+            if (exact >= 0) {
+                h = s.hand(S.frame[static_cast<std::size_t>(exact)], S.hand[static_cast<std::size_t>(exact)]);
+            } else {
+                const SampleMeta& m = S.meta[static_cast<std::size_t>(o.nearest[k])];
+                h.id = m.id;
+                h.type = m.type;
+                h.has_fingers = m.has_fingers;
+                h.has_arm = m.has_arm;
+                for (int d = 0; d < 5; ++d) h.digits[d].extended = m.extended[d];
+                unpack_hand(o.v.data() + k * kChannels, h);
+            }
+            h.filled = o.filled[k] != 0;
+            fr.hands.push_back(h);
+        }
+        b.add(fr);
+    }
+    return b.finish();
+}
+
+// The filter of the options at the output rate (auto: Winter's suggestion
+// over the longest run). Throws InputError.
+IirFilter choose_filter(const FrameStore& store, const FilterSpec& spec, double rate, const SideOutput* sides,
+                        SignalReport& rep) {
+    const std::string& src = store.info().source;
+    double cutoff = spec.cutoff_hz;
+    if (spec.auto_cutoff) {
+        const auto run = longest_run(sides);
+        const int len = run.second.second - run.second.first;
+        try {
+            if (!run.first) throw std::invalid_argument("no frame with a hand");
+            rep.residual =
+                residual_analysis(run.first->v.data() + static_cast<std::size_t>(run.second.first) * kChannels, len,
+                                  kPositions, kChannels, rate, spec.pass_order());
+        } catch (const std::invalid_argument& e) {
+            throw InputError(src, std::string("--filter butterworth:auto: ") + e.what());
+        }
+        cutoff = rep.residual->suggested_hz;
+    }
+    if (cutoff >= rate / 2)
+        throw InputError(src, fmt("--filter: cutoff %g Hz is not below the Nyquist frequency %g Hz (half of %g Hz)",
+                                  cutoff, rate / 2, rate));
+    rep.cutoff_hz = cutoff;
+    rep.order = spec.order;
+    return butterworth_lowpass(spec.pass_order(), cutoff, rate);
+}
+
+}  // namespace
+
+std::shared_ptr<const FrameStore> condition_store(const FrameStore& store, const SignalOptions& opt,
+                                                  SignalReport* report) {
+    SignalReport local;
+    SignalReport& rep = report ? *report : local;
+    rep = SignalReport{};
+    const std::string& src = store.info().source;
+    rep.source_frames = store.frames();
+    rep.source_median_hz = median_rate_hz(store);
+    double rate = opt.resample_hz;
+    if (rate <= 0 && (opt.resample_median || opt.filter)) rate = rep.source_median_hz;
+    if (rate > 0 || opt.resample_hz > 0) {
+        if (store.frames() < 2 || store.duration_s() <= 0)
+            throw InputError(src, "--resample: the take has fewer than 2 frames with distinct times");
+        if (!(rate > 0) || !std::isfinite(rate) || rate > 100000)
+            throw InputError(src, fmt("--resample: rate %g Hz out of range (0 < rate <= 100000)", rate));
+    }
+    if (store.frames() == 0) throw InputError(src, "no frames");
+    rep.rate_hz = rate;
+    const double max_gap = opt.fill_gaps && opt.max_gap_ms > 0 ? opt.max_gap_ms * 1e-3 : 0.0;
+    // A frame between two samples further apart than this is filled (without
+    // resampling every frame between samples is).
+    const double hole = rate > 0 ? 1.5 * median_interval_s(store) : 0.0;
+    const Grid grid = make_grid(store, rate);
+    SideSamples samples[2] = {gather(store, HandType::Left), gather(store, HandType::Right)};
+    SideOutput sides[2];
+    for (int side = 0; side < 2; ++side) {
+        // Without filling, a sample interval counts as a hole when it is
+        // longer than 1.5 source intervals (nothing is interpolated across it).
+        const double limit = max_gap > 0 ? max_gap : (rate > 0 ? hole : 0.0);
+        sides[side] = resample_side(samples[side], grid, limit, hole, rep.gaps_kept[side]);
+    }
+    if (opt.filter) {
+        const IirFilter f = choose_filter(store, *opt.filter, rate, sides, rep);
+        const int raw = filter_side(sides[0], f) + filter_side(sides[1], f);
+        rep.unfiltered_runs = raw;
+        bool any = false;
+        for (const SideOutput& o : sides)
+            for (std::size_t k = 0; k < o.present.size(); ++k) any = any || (o.present[k] && o.sample[k] < 0);
+        if (!any)
+            throw InputError(
+                src, fmt("--filter: no run of frames longer than the filter's padding (%g frames)", f.pad_length()));
+    }
+    for (int side = 0; side < 2; ++side)
+        for (std::uint8_t v : sides[side].filled) rep.filled[side] += v;
+    rep.frames = static_cast<int>(grid.t.size());
+    if (rate > 0)
+        rep.notes.push_back(fmt("resampled to %g Hz (source median %.3f Hz): positions cubic, bases SLERP", rate,
+                                rep.source_median_hz));
+    if (rep.filled[0] + rep.filled[1] > 0 || max_gap > 0)
+        rep.notes.push_back(fmt("gap filling up to %g ms: %g right-hand and %g left-hand frames filled", opt.max_gap_ms,
+                                rep.filled[1], rep.filled[0]));
+    if (rep.gaps_kept[0] + rep.gaps_kept[1] > 0)
+        rep.notes.push_back(fmt("%g gaps longer than %g ms kept", rep.gaps_kept[0] + rep.gaps_kept[1], opt.max_gap_ms));
+    if (opt.filter)
+        rep.notes.push_back(fmt("zero-lag Butterworth low-pass: cutoff %.2f Hz, order %g (two passes of order %g)",
+                                rep.cutoff_hz, opt.filter->order, opt.filter->pass_order()));
+    if (rep.unfiltered_runs > 0)
+        rep.notes.push_back(fmt("%g runs too short to filter left unfiltered", rep.unfiltered_runs));
+    TakeInfo info = store.info();
+    for (const std::string& n : rep.notes) info.warnings.push_back(n);
+    if (rate > 0) info.declared_frame_rate = rate;
+    info.declared_frames = rep.frames;
+    return assemble(store, grid, sides, samples, rate, std::move(info));
+}
+
+}  // namespace rosemotion
