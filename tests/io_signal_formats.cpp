@@ -4,7 +4,9 @@
 // command line (CSV `filled` column, bad values exit 2).
 #include "test_util.hpp"
 
+#include "formats/c3d/c3d.hpp"
 #include "formats/input.hpp"
+#include "formats/opensim/opensim.hpp"
 #include "model/hand_skeleton.hpp"
 #include "signal/conditioning.hpp"
 #include "solve/track_cache.hpp"
@@ -202,9 +204,19 @@ TEST_CASE("signal formats: convert writes a C3D file whose every field reads bac
     const auto labels = c3d_strings(f.params.at("POINT:LABELS"));
     CHECK(labels.size() == static_cast<std::size_t>(points));
     const auto& names = hand_node_names(HandType::Right);
-    for (int n = 0; n < points; ++n) CHECK(labels[static_cast<std::size_t>(n)] == names[static_cast<std::size_t>(n)]);
     const auto desc = c3d_strings(f.params.at("POINT:DESCRIPTIONS"));
-    CHECK(desc.size() == labels.size());
+    REQUIRE(desc.size() == labels.size());
+    for (int n = 0; n < points; ++n) {
+        const std::string& l = labels[static_cast<std::size_t>(n)];
+        CHECK(desc[static_cast<std::size_t>(n)] == names[static_cast<std::size_t>(n)]);
+        CHECK(l.size() <= 16);
+        CHECK(l.rfind("R_", 0) == 0);
+        CHECK(std::count(labels.begin(), labels.end(), l) == 1);
+    }
+    CHECK(labels[0] == "R_Root");
+    CHECK(labels[1] == "R_Elbow");
+    CHECK(labels[2] == "R_Hand");
+    CHECK(labels[11] == "R_Index4_Nub");
     CHECK(int_of("ANALOG:USED") == 0);
     CHECK(float_of("ANALOG:RATE") == rate);
     CHECK(i16(f.params.at("TRIAL:ACTUAL_START_FIELD").data, 0) == 1);
@@ -283,8 +295,8 @@ TEST_CASE("signal formats: convert writes an OpenSim TRC file that follows the a
         const auto row = split(l[static_cast<std::size_t>(6 + f)], '\t');
         REQUIRE(row.size() == static_cast<std::size_t>(2 + 3 * markers));
         CHECK(std::stoi(row[0]) == f + 1);
-        CHECK(std::stod(row[1]) == doctest::Approx(f / 60.0).epsilon(1e-9));
-        CHECK(row[2] == "0.000000");  // Leap_Root at the origin
+        CHECK(std::abs(std::stod(row[1]) - f / 60.0) < 5e-10);  // k / rate, 9 decimals
+        CHECK(row[2] == "0.000000");                            // Leap_Root at the origin
     }
 }
 
@@ -370,4 +382,40 @@ TEST_CASE("signal formats: bad signal options exit 2 and write nothing") {
     auto r = run({testutil::exe(), "convert", testutil::data("corpus/bvh/cmu_01_01_mb.bvh"), out, "--resample", "60"});
     CHECK(r.exit_code == 2);
     CHECK(!std::filesystem::exists(out));
+}
+
+TEST_CASE("signal formats: a gap longer than max-gap is missing in the TRC and invalid in the C3D") {
+    LoadedInput in = load_input(testutil::data("corpus/leap/grab.json.lz"));
+    const auto& fr = in.take->frames;
+    const double before = (fr[199].timestamp_us - fr[0].timestamp_us) * 1e-6,
+                 after = (fr[240].timestamp_us - fr[0].timestamp_us) * 1e-6;
+    for (int f = 200; f <= 239; ++f) in.take->frames[static_cast<std::size_t>(f)].hands.clear();  // ~354 ms
+    auto holed = FrameStore::from_take(std::move(*in.take));
+    SignalOptions o;
+    o.resample_median = true;
+    SignalReport rep;
+    auto store = condition_store(*holed, o, &rep);
+    CHECK(rep.gaps_kept[1] == 1);
+    auto cache = TrackCache::build(*store);
+    const MarkerTable t = marker_table(*store, *cache, {HandType::Right}, store->info().declared_frame_rate);
+    const std::string b = format_c3d(t);
+    const int data_start = i16(b, 16);
+    const auto trc = lines_of(format_trc(t, "grab.trc"));
+    int gap_frames = 0;
+    for (int f = 0; f < t.frames; ++f) {
+        const bool in_gap = cache->row_of(HandType::Right, f) < 0;
+        gap_frames += in_gap;
+        const auto row = split(trc[static_cast<std::size_t>(6 + f)], '\t');
+        REQUIRE(row.size() == 2 + 3 * 27);
+        for (int n = 0; n < 27; ++n) {
+            const std::size_t at = static_cast<std::size_t>(data_start - 1) * 512 +
+                                   (static_cast<std::size_t>(f) * 27 + static_cast<std::size_t>(n)) * 16;
+            CHECK(f32(b, at + 12) == (in_gap ? -1.0f : 0.0f));
+            CHECK(row[static_cast<std::size_t>(2 + 3 * n)].empty() == in_gap);
+        }
+    }
+    MESSAGE(gap_frames << " of " << t.frames << " frames in the gap at " << t.rate_hz << " Hz");
+    int expected = 0;  // output times strictly between the last frame before and the first after
+    for (int f = 0; f < t.frames; ++f) expected += f / t.rate_hz > before + 1e-7 && f / t.rate_hz < after - 1e-7;
+    CHECK(gap_frames == expected);
 }

@@ -115,6 +115,15 @@ std::string header(int points, int frames, float scale, int data_start, float ra
 
 }  // namespace
 
+std::string c3d_label(const std::string& node, HandType side) {
+    std::string rest = node;
+    if (rest == "Leap_Root") rest = "Root";
+    for (const char* p : {"Right", "Left"})
+        if (rest.rfind(p, 0) == 0) rest = rest.substr(std::strlen(p));
+    if (rest.rfind("Hand", 0) == 0 && rest.size() > 4) rest = rest.substr(4);
+    return (side == HandType::Left ? "L_" : "R_") + rest;
+}
+
 std::string format_c3d(const MarkerTable& t) {
     if (t.frames < 1 || t.markers() < 1) throw std::invalid_argument("no frames to write as C3D points");
     if (t.markers() > 255) throw std::invalid_argument("more than 255 points for one POINT:LABELS");
@@ -127,8 +136,11 @@ std::string format_c3d(const MarkerTable& t) {
             }
     const float scale = static_cast<float>(-(maxc > 0 ? maxc / 32000.0 : 0.1));
     const float rate = static_cast<float>(t.rate_hz);
-    std::vector<std::string> desc;
-    for (const std::string& l : t.labels) desc.push_back("rosemotion node " + l);
+    std::vector<std::string> labels, desc;
+    for (std::size_t i = 0; i < t.labels.size(); ++i) {
+        labels.push_back(c3d_label(t.labels[i], t.sides.at(i / kHandNodes)));
+        desc.push_back(t.labels[i]);
+    }
     Params p;
     p.group(1, "POINT", "3-D point parameters");
     p.int16s(1, "USED", {t.markers()}, true, "Number of points", true);
@@ -139,8 +151,8 @@ std::string format_c3d(const MarkerTable& t) {
     p.int16s(1, "FRAMES", {std::min(t.frames, 65535)}, true, "Number of frames (see LONG_FRAMES)", true);
     p.floats(1, "LONG_FRAMES", static_cast<float>(t.frames), false, "Number of frames");
     p.chars(1, "UNITS", {"mm"}, 4, "Units of the 3-D data");
-    p.chars(1, "LABELS", t.labels, 16, "Point labels");
-    p.chars(1, "DESCRIPTIONS", desc, 32, "Point descriptions");
+    p.chars(1, "LABELS", labels, 16, "Point labels");
+    p.chars(1, "DESCRIPTIONS", desc, 32, "Point descriptions: the rosemotion node");
     p.group(2, "ANALOG", "Analog parameters");
     p.int16s(2, "USED", {0}, true, "Number of analog channels", true);
     p.floats(2, "RATE", rate, false, "Analog rate, Hz");

@@ -11,7 +11,13 @@
 
 namespace rosemotion {
 
-/// The whole file. Labels are cut to 16 characters (the 27-node names fit).
+/// The point label of a node (docs/c3d.md 1): at most 16 characters and
+/// unique over both hands: "R_" / "L_" and the node name without its side
+/// and "Hand" prefix ("RightHandIndex4_Nub" -> "R_Index4_Nub",
+/// "RightElbow" -> "R_Elbow", "Leap_Root" -> "R_Root").
+std::string c3d_label(const std::string& node, HandType side);
+
+/// The whole file.
 /// Throws std::invalid_argument without frames or with more than 255 points.
 std::string format_c3d(const MarkerTable& table);
 void write_c3d(const std::string& path, const MarkerTable& table);

@@ -16,6 +16,7 @@ MarkerTable marker_table(const FrameStore& store, const TrackCache& cache, const
     MarkerTable t;
     t.rate_hz = rate_hz;
     t.frames = store.frames();
+    t.sides = sides;
     for (HandType s : sides)
         for (const std::string& n : hand_node_names(s)) t.labels.push_back(n);
     const std::size_t m = t.labels.size();
@@ -69,7 +70,7 @@ std::string format_trc(const MarkerTable& t, const std::string& file_name) {
     s += "\n\n";
     for (int f = 0; f < t.frames; ++f) {
         s += std::to_string(f + 1);
-        append(s, "\t%.6f", f / t.rate_hz);
+        append(s, "\t%.9f", f / t.rate_hz);
         for (int m = 0; m < t.markers(); ++m) {
             if (!t.is_valid(f, m)) {
                 s += "\t\t\t";
@@ -128,7 +129,7 @@ std::string format_mot(const SolveResult& r, double rate_hz, int filled_rows) {
     for (int f = 0; f < r.frames(); ++f) {
         const double t = rate_hz > 0 ? r.track.source_frames[static_cast<std::size_t>(f)] / rate_hz
                                      : r.times_s[static_cast<std::size_t>(f)];
-        append(s, "%.6f", t);
+        append(s, "%.9f", t);
         for (const MotCoordinate& c : coords) append(s, "\t%.9f", c.sign * r.angles(f, c.node)[c.axis]);
         s += "\n";
     }

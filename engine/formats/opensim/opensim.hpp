@@ -17,7 +17,8 @@ namespace rosemotion {
 /// world frame: +y up, +z toward the user) with a validity flag (0: the
 /// hand is missing in that frame, a gap).
 struct MarkerTable {
-    std::vector<std::string> labels;
+    std::vector<std::string> labels;  ///< node names, 27 per side
+    std::vector<HandType> sides;      ///< the side of each block of 27 labels
     double rate_hz = 0;
     int frames = 0;
     std::vector<Vec3> xyz;             ///< frames x labels
