@@ -15,6 +15,7 @@
 #include "formats/leap/leap_recording.hpp"
 #include "formats/take/take_file.hpp"
 #include "render/image.hpp"
+#include "signal/conditioning.hpp"
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
 #include "util/error.hpp"
@@ -367,6 +368,37 @@ void bench_pipeline(const Take& take, const std::string& path) {
         t_e2e * 1e3, t_read * 1e3, t_track * 1e3, t_angles * 1e3, t_file * 1e3, met(t_e2e <= 1));
 }
 
+// ---- signals: resample + filter + solve (docs/signals.md 6) -------------------------
+void bench_signals(const std::string& path) {
+    auto store = read_frame_store(path);
+    std::printf("\nsignals: %s, %d frames (10 minutes at 120 Hz)\n", path.c_str(), store->frames());
+    SignalOptions opt;
+    opt.resample_hz = 100;  // not the source rate: every frame interpolated
+    opt.filter = parse_filter_spec("butterworth:6");
+    double t_cond = 0, t_cache = 0, t_solve = 0, cpu = 0;
+    int frames = 0;
+    const double best = best_of(3, [&] {
+        const double c0 = cpu_now_s(), w0 = now_s();
+        auto out = condition_store(*store, opt);
+        const double w1 = now_s();
+        auto cache = TrackCache::build(*out);
+        const double w2 = now_s();
+        SolveResult r = solve(*cache, all_source_frames(out->frames()), SolveOptions{});
+        const double w3 = now_s();
+        frames = r.frames();
+        t_cond = w1 - w0, t_cache = w2 - w1, t_solve = w3 - w2, cpu = cpu_now_s() - c0;
+    });
+    const double fps = store->frames() / best;
+    std::printf(
+        "  resample 100 Hz + Butterworth 6 Hz (order 4 zero-lag) + cache + solve: %8.1f ms wall = condition %.0f + "
+        "cache %.0f + solve %.0f ms (last run; %d frames out), CPU %.0f ms\n",
+        best * 1e3, t_cond * 1e3, t_cache * 1e3, t_solve * 1e3, frames, cpu * 1e3);
+    std::printf(
+        "  %.0f source frames/s wall, %.0f frames/s of CPU time (the conditioning runs on one thread; the "
+        "solve on two)   [goal >= 500k frames/s single thread: %s]\n",
+        fps, store->frames() / cpu, met(store->frames() / cpu >= 500e3));
+}
+
 int run_bench(const BenchArgs& a) {
     std::printf(
         "rosemotion bench (%u hardware threads on this machine, load average %.2f at the start; the kernel "
@@ -419,6 +451,7 @@ int run_bench(const BenchArgs& a) {
             fps_fast >= 1e6 && worst <= 1e-6 ? "met" : "NOT met");
     }
     bench_pipeline(take, long_take);
+    bench_signals(long_take);
     bench_gltf(a, take, dir);
     if (a.skip_bvh) {
         if (a.workdir.empty()) std::filesystem::remove_all(dir);
@@ -583,11 +616,28 @@ void add_bench_command(CLI::App& app, CommandRunner& run) {
     rcmd->add_option("--runs", r->runs, "timed `rosemotion render` invocations")->capture_default_str();
     rcmd->add_option("--png-level", r->png_level, "zlib level of the PNGs")->capture_default_str();
     rcmd->callback([&run, r] { run = [r] { return run_bench_render(*r); }; });
+    auto* scmd = cmd->add_subcommand("signals",
+                                     "Measure resample + filter + solve on the generated 10-minute take "
+                                     "(the figures `bench` prints under signals; docs/signals.md 6)");
+    auto sa = std::make_shared<BenchArgs>();
+    scmd->add_option("--recording", sa->recording, "Leap recording repeated into the take")->capture_default_str();
+    scmd->callback([&run, sa] {
+        run = [sa] {
+            const Take take = read_leap_recording(sa->recording);
+            const std::string dir =
+                std::filesystem::temp_directory_path().string() + "/rosemotion-bench-" + std::to_string(getpid());
+            std::filesystem::create_directories(dir);
+            bench_signals(write_long_take(*sa, take, dir));
+            std::filesystem::remove_all(dir);
+            return 0;
+        };
+    });
     add_bench_capture_command(*cmd, run);
     add_bench_edit_command(*cmd, run);
     cmd->callback([&run, a, cmd] {
         // `bench render` and `bench capture` set their own runners.
         if (cmd->got_subcommand("render") || cmd->got_subcommand("capture") || cmd->got_subcommand("edit") ||
+            cmd->got_subcommand("signals") ||
             cmd->got_subcommand("editor"))  // `bench editor`: app/editor/editor_bench.cpp
             return;
         run = [a] { return run_bench(*a); };

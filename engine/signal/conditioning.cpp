@@ -2,7 +2,9 @@
 // docs/signals.md 2-4).
 #include "signal/conditioning.hpp"
 
+#include "model/hand_record.hpp"
 #include "util/error.hpp"
+#include "util/huge_alloc.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +19,30 @@ namespace {
 // (the residual analysis uses them), then other vectors and scalars, then
 // the 21 quaternions (arm, then the 20 bones thumb..pinky, metacarpal..distal).
 constexpr int kPositions = 132, kLinear = 166, kRotations = 21, kChannels = kLinear + 4 * kRotations;
+
+// The big per-sample tables: huge pages (util/huge_alloc.hpp) and no zero
+// fill on resize (fresh mappings are zero already; every value used is
+// written first), so a 10-minute take costs few page faults.
+template <class T>
+struct TableAllocator : HugePageAllocator<T> {
+    using value_type = T;
+    template <class U>
+    struct rebind {
+        using other = TableAllocator<U>;
+    };
+    TableAllocator() noexcept = default;
+    template <class U>
+    TableAllocator(const TableAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+};
+using Table = std::vector<double, TableAllocator<double>>;
 
 void put(double*& o, Vec3 v) {
     *o++ = v.x;
@@ -59,6 +85,48 @@ void pack_hand(const Hand& h, double* out) {
     put_quat(o, h.arm.basis, left);
     for (const Digit& d : h.digits)
         for (const Bone& b : d.bones) put_quat(o, b.basis, left);
+}
+
+// pack_hand straight from a packed record (a Float store, as a .take is
+// read): the record's quaternions are already those of the proper rotation
+// with the x axis negated after (model/hand_record.hpp), the form used
+// here for a left hand. False when the mirror bits do not match the hand
+// type (then the decoded hand is packed instead).
+bool pack_record(const TakeHandRecord& r, double* out) {
+    const bool left = r.type == static_cast<std::uint8_t>(HandType::Left);
+    const std::uint32_t all = (1u << 21) - 1;
+    if ((r.mirrored & all) != (left ? all : 0u)) return false;
+    double* o = out;
+    auto f3 = [&](const float* v) {
+        *o++ = v[0];
+        *o++ = v[1];
+        *o++ = v[2];
+    };
+    f3(r.palm_position);
+    f3(r.palm_stabilized);
+    f3(r.elbow);
+    f3(r.wrist);
+    for (const TakeDigitRecord& d : r.digits)
+        for (int b = 0; b < 4; ++b) {
+            f3(d.joints[b]);
+            f3(d.joints[b + 1]);
+        }
+    f3(r.palm_velocity);
+    f3(r.palm_normal);
+    f3(r.palm_direction);
+    for (float v : {r.palm_width, r.arm_width, r.confidence, r.pinch_strength, r.grab_strength}) *o++ = v;
+    for (const TakeDigitRecord& d : r.digits)
+        for (float w : d.widths) *o++ = w;
+    auto q4 = [&](const float* q) {
+        double n = 0;
+        for (int c = 0; c < 4; ++c) n += static_cast<double>(q[c]) * q[c];
+        n = n > 0 ? std::sqrt(n) : 0;
+        for (int c = 0; c < 4; ++c) *o++ = n > 0 ? q[c] / n : (c == 3 ? 1.0 : 0.0);
+    };
+    q4(r.arm_rotation);
+    for (const TakeDigitRecord& d : r.digits)
+        for (const auto& q : d.rotations) q4(q);
+    return true;
 }
 
 Mat3 get_basis(const double*& i, bool left) {
@@ -106,7 +174,7 @@ struct SampleMeta {
 
 struct SideSamples {
     std::vector<double> t;  // seconds from the take's first frame
-    std::vector<double> v;  // samples x kChannels
+    Table v;                // samples x kChannels
     std::vector<int> frame, hand;
     std::vector<SampleMeta> meta;
     int size() const { return static_cast<int>(t.size()); }
@@ -116,21 +184,34 @@ struct SideSamples {
 SideSamples gather(const FrameStore& s, HandType side) {
     SideSamples out;
     const std::int64_t t0 = s.timestamp_us(0);
+    std::size_t count = 0;
+    for (int f = 0; f < s.frames(); ++f) count += s.find_hand(f, side) >= 0;
+    out.v.resize(count * kChannels);
     for (int f = 0; f < s.frames(); ++f) {
         const int h = s.find_hand(f, side);
         if (h < 0) continue;
         const double t = (s.timestamp_us(f) - t0) * 1e-6;
         if (!out.t.empty() && t <= out.t.back()) continue;  // not after the previous sample: skipped
-        const Hand hand = s.hand(f, h);
+        const std::size_t at = out.t.size() * kChannels;
         out.t.push_back(t);
         out.frame.push_back(f);
         out.hand.push_back(h);
-        SampleMeta m{hand.id, hand.type, hand.has_fingers, hand.has_arm, {}};
-        for (int d = 0; d < 5; ++d) m.extended[d] = hand.digits[d].extended;
-        out.meta.push_back(m);
-        const std::size_t at = out.v.size();
-        out.v.resize(at + kChannels);
-        pack_hand(hand, out.v.data() + at);
+        const TakeHandRecord* rec = s.record(f, h);
+        if (rec && pack_record(*rec, out.v.data() + at)) {
+            SampleMeta m{rec->id,
+                         rec->type == 0 ? HandType::Left : HandType::Right,
+                         (rec->flags & 1) != 0,
+                         (rec->flags & 2) != 0,
+                         {}};
+            for (int d = 0; d < 5; ++d) m.extended[d] = (rec->extended >> d) & 1;
+            out.meta.push_back(m);
+        } else {
+            const Hand hand = rec ? decode_hand(*rec) : *s.stored_hand(f, h);
+            SampleMeta m{hand.id, hand.type, hand.has_fingers, hand.has_arm, {}};
+            for (int d = 0; d < 5; ++d) m.extended[d] = hand.digits[d].extended;
+            out.meta.push_back(m);
+            pack_hand(hand, out.v.data() + at);
+        }
         if (out.t.size() > 1) {  // one hemisphere along the take
             double* q = out.v.data() + at + kLinear;
             const double* p = q - kChannels;
@@ -139,6 +220,7 @@ SideSamples gather(const FrameStore& s, HandType side) {
                     for (int c = 0; c < 4; ++c) q[c] = -q[c];
         }
     }
+    out.v.resize(out.t.size() * kChannels);
     return out;
 }
 
@@ -161,7 +243,7 @@ void slerp(const double* a, const double* b, double s, double* out) {
 
 // One output series of a side: values, presence and provenance per frame.
 struct SideOutput {
-    std::vector<double> v;  // frames x kChannels
+    Table v;  // frames x kChannels (empty when the side has no sample)
     std::vector<std::uint8_t> present, filled;
     std::vector<int> sample;   // exact source sample, or -1 (interpolated)
     std::vector<int> nearest;  // sample whose meta the frame takes
@@ -195,7 +277,7 @@ void hermite(const SideSamples& S, int i, double s, double max_gap, double* out)
 SideOutput resample_side(const SideSamples& S, const Grid& g, double max_gap, double hole, int& gaps_kept) {
     const std::size_t n = g.t.size();
     SideOutput o;
-    o.v.assign(n * kChannels, 0.0);
+    if (S.size() > 0) o.v.resize(n * kChannels);
     o.present.assign(n, 0);
     o.filled.assign(n, 0);
     o.sample.assign(n, -1);
