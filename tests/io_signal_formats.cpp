@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -369,6 +370,7 @@ TEST_CASE("signal formats: bad signal options exit 2 and write nothing") {
         {"--resample", "-5"},                                     // not positive
         {"--resample", "0.01", "--filter", "butterworth:0.004"},  // too short to filter
         {"--max-gap", "-1"},
+        {"--resample", "0.2"},  // a 2.35 s take: one frame at 0.2 Hz
     };
     for (const auto& extra : bad) {
         std::vector<std::string> argv{testutil::exe(), "convert", testutil::data(kPinch), out};
@@ -418,4 +420,29 @@ TEST_CASE("signal formats: a gap longer than max-gap is missing in the TRC and i
     int expected = 0;  // output times strictly between the last frame before and the first after
     for (int f = 0; f < t.frames; ++f) expected += f / t.rate_hz > before + 1e-7 && f / t.rate_hz < after - 1e-7;
     CHECK(gap_frames == expected);
+}
+
+TEST_CASE("signal formats: anybody run --from and convert --to anybody take the signal options") {
+    const std::string dir = testutil::scratch_dir("anybody");
+    {
+        std::ofstream m(dir + "/HAND.Main.any");
+        m << "Main = {\n  AnyBodyStudy Study = { nStep = 10; };\n};\n";
+    }
+    const int frames = uniform_pinch()->frames();
+    auto r = run({testutil::exe(), "anybody", "run", "--main", dir + "/HAND.Main.any", "--from", testutil::data(kPinch),
+                  "--dry-run", "--filter", "butterworth:6"});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find(std::to_string(frames) + " of " + std::to_string(frames) + " frames accepted") !=
+          std::string::npos);
+    CHECK(r.err.find("zero-lag Butterworth low-pass: cutoff 6.00 Hz") != std::string::npos);
+    r = run({testutil::exe(), "anybody", "run", "--main", dir + "/HAND.Main.any", "--from", testutil::data(kPinch),
+             "--dry-run", "--filter", "butterworth:6:5"});
+    CHECK(r.exit_code == 2);
+    r = run(
+        {testutil::exe(), "convert", testutil::data(kPinch), dir + "/files", "--to", "anybody", "--resample", "60"});
+    CHECK(r.exit_code == 0);
+    LoadedInput in = load_input(testutil::data(kPinch));
+    const int at60 = static_cast<int>(std::floor(in.take->duration_s() * 60 + 1e-9)) + 1;
+    CHECK(r.out.find(": " + std::to_string(at60) + " frames") != std::string::npos);
 }

@@ -164,7 +164,7 @@ int place_interpolation_files(const RunArgs& a, const RunPlan& p) {
         InterpolationRequest q =
             interpolation_request(a.from, *mode, a.reference_given, a.hand, a.fps, p.first, p.last, a.range);
         q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
-        if (!signal_options(a.signals, false, q.signals)) return 2;
+        if (!signal_options(a.signals, false, q.signals)) return -1;
         InterpolationSet set = make_interpolation_files(q);
         files = std::move(set.files);
         files_said = a.from + ": " + set.summary + ", " + set.reference + " reference";
@@ -364,6 +364,10 @@ int after_run(const AnyBodyCon& con, const RunPlan& p, const RunFiles& f) {
 int run_run(const RunArgs& a) {
     RunPlan p;
     if (!plan_run(a, p)) return 2;
+    if (a.signals.given() && a.from.empty()) {
+        print_error("--resample, --filter and --max-gap need --from IN (a recording or take)");
+        return 2;
+    }
     const int frames = place_interpolation_files(a, p);  // 1.
     if (frames < 0) return 2;
     set_nstep(a, p, frames);                // 2.

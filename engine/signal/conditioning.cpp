@@ -496,6 +496,9 @@ std::shared_ptr<const FrameStore> condition_store(const FrameStore& store, const
     // resampling every frame between samples is).
     const double hole = rate > 0 ? 1.5 * median_interval_s(store) : 0.0;
     const Grid grid = make_grid(store, rate);
+    if (rate > 0 && grid.t.size() < 2)
+        throw InputError(src, fmt("--resample: the take (%.3f s) is too short for %g Hz: fewer than 2 frames",
+                                  store.duration_s(), rate));
     SideSamples samples[2] = {gather(store, HandType::Left), gather(store, HandType::Right)};
     SideOutput sides[2];
     for (int side = 0; side < 2; ++side) {
