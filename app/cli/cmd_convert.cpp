@@ -155,7 +155,7 @@ std::optional<OutKind> out_kind_of(const ConvertArgs& a) {
     if (lower_ext(a.out) == ".mot") return OutKind::Mot;
     if (lower_ext(a.out) == ".c3d") return OutKind::C3d;
     print_error(
-        "cannot tell the output format of %s (use .bvh, .csv, .glb, .gltf, .trc, .mot or .c3d, or --to "
+        "cannot tell the output format of %s (use .bvh, .csv, .trc, .mot, .c3d, .glb or .gltf, or --to "
         "bvh|csv|anybody)",
         a.out.c_str());
     return std::nullopt;
