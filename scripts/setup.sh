@@ -18,6 +18,8 @@ debs=(
   xvfb xauth                            # editor: the ui tests open the real window under xvfb-run
   python3-scipy                         # signals: scipy.signal.filtfilt, the independent reference of the filter tests
 )
+# scripts/test.sh only (ROSEMOTION_SETUP_TESTS=1): the style test's formatter.
+[ "${ROSEMOTION_SETUP_TESTS:-0}" = 1 ] && debs+=(clang-format)
 # scripts/fuzz.sh only (ROSEMOTION_SETUP_FUZZ=1): clang with libFuzzer and its sanitizer runtimes.
 [ "${ROSEMOTION_SETUP_FUZZ:-0}" = 1 ] && debs+=(clang)
 need_node=1

@@ -67,7 +67,7 @@ TEST_CASE("signal resampling of a jittered synthetic take matches the ground tru
         // Angles of the resampled take against the known angles.
         SolveOptions so;
         so.hand = side;
-        auto cache = TrackCache::build(*out);
+        auto cache = TrackCache::build(out);
         SolveResult r = solve(*cache, all_source_frames(out->frames()), so);
         REQUIRE(r.frames() == out->frames());
         double worst_deg = 0, biggest = 0;

@@ -156,7 +156,7 @@ TEST_CASE("signal formats: convert writes a C3D file whose every field reads bac
     const std::string b = read_file(out);
     REQUIRE(b.size() % 512 == 0);
     auto store = uniform_pinch();
-    auto cache = TrackCache::build(*store);
+    auto cache = TrackCache::build(store);
     const int frames = store->frames(), points = 27;  // the recording has one (right) hand
     const float rate = static_cast<float>(store->info().declared_frame_rate);
     // Header (docs/c3d.md 2).
@@ -398,7 +398,7 @@ TEST_CASE("signal formats: a gap longer than max-gap is missing in the TRC and i
     SignalReport rep;
     auto store = condition_store(*holed, o, &rep);
     CHECK(rep.gaps_kept[1] == 1);
-    auto cache = TrackCache::build(*store);
+    auto cache = TrackCache::build(store);
     const MarkerTable t = marker_table(*store, *cache, {HandType::Right}, store->info().declared_frame_rate);
     const std::string b = format_c3d(t);
     const int data_start = i16(b, 16);

@@ -317,7 +317,7 @@ void bench_pipeline(const Take& take, const std::string& path) {
         t_open * 1e3, store->memory_bytes() / 1e6, 6 * t_open, 6 * store->memory_bytes() / 1e6,
         met(6 * t_open <= 1 && 6 * store->memory_bytes() / 1e6 <= 600));
     std::shared_ptr<TrackCache> cache;
-    const double t_cache = best_of(3, [&] { cache = TrackCache::build(*store); });
+    const double t_cache = best_of(3, [&] { cache = TrackCache::build(store); });
     std::printf("  FrameStore -> TrackCache     %8.1f ms, %6.1f MB held (%.2f us a frame)\n", t_cache * 1e3,
                 cache->memory_bytes() / 1e6, t_cache * 1e6 / kLongFrames);
     const std::vector<int> all = all_source_frames(store->frames());
@@ -353,7 +353,7 @@ void bench_pipeline(const Take& take, const std::string& path) {
         double c0 = now_s();
         auto s = read_frame_store(path);
         double c1 = now_s();
-        auto c = TrackCache::build(*s);
+        auto c = TrackCache::build(s);
         s.reset();
         double c2 = now_s();
         SolveResult r = solve(*c, all, SolveOptions{});
@@ -381,7 +381,7 @@ void bench_signals(const std::string& path) {
         const double c0 = cpu_now_s(), w0 = now_s();
         auto out = condition_store(*store, opt);
         const double w1 = now_s();
-        auto cache = TrackCache::build(*out);
+        auto cache = TrackCache::build(out);
         const double w2 = now_s();
         SolveResult r = solve(*cache, all_source_frames(out->frames()), SolveOptions{});
         const double w3 = now_s();

@@ -1,8 +1,8 @@
+#include "anybody/interpolation_files.hpp"
 #include "commands.hpp"
 #include "formats/bvh/bvh_export.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/input.hpp"
-#include "interpolation.hpp"
 #include "signal_args.hpp"
 
 #include "edit/edit_input.hpp"
@@ -167,6 +167,7 @@ int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int 
     InterpolationRequest q = interpolation_request(a.in, mode, a.reference_given, a.hand, a.fps, first, last, a.range);
     q.signals = signals;
     q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
+    q.on_note = [](const std::string& n) { std::fprintf(stderr, "%s\n", n.c_str()); };
     if (edit) {
         q.store = edit->store;
         q.source_frames = edit->clip_frames;
@@ -220,9 +221,11 @@ int convert_bvh_input(const ConvertArgs& a, OutKind out_kind, const BvhReadResul
 
 // .trc / .c3d (markers of every frame) and .mot (the solve's angles) from a
 // conditioned, uniform store (docs/opensim.md, docs/c3d.md).
-int convert_uniform(const ConvertArgs& a, OutKind out_kind, const FrameStore& store, const SolveOptions& opt) {
+int convert_uniform(const ConvertArgs& a, OutKind out_kind, const std::shared_ptr<const FrameStore>& shared,
+                    const SolveOptions& opt) {
+    const FrameStore& store = *shared;
     const double rate = store.info().declared_frame_rate;
-    auto cache = TrackCache::build(store);
+    auto cache = TrackCache::build(shared);
     if (out_kind == OutKind::Mot) {
         SolveResult r = solve(*cache, all_source_frames(store.frames()), opt);
         int filled = 0;
@@ -268,7 +271,7 @@ int convert_uniform(const ConvertArgs& a, OutKind out_kind, const FrameStore& st
 int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const FrameStore> store,
                    std::vector<int> frames, const SolveOptions& opt, bool conditioned = false) {
     for (auto& w : store->info().warnings) std::fprintf(stderr, "note: %s\n", w.c_str());
-    if (needs_uniform(out_kind)) return convert_uniform(a, out_kind, *store, opt);
+    if (needs_uniform(out_kind)) return convert_uniform(a, out_kind, store, opt);
     // Per source frame: the solved hand was gap-filled (the CSV's `filled`
     // column, docs/signals.md 4), kept when the store was conditioned.
     std::vector<std::uint8_t> filled_of_frame;
@@ -277,11 +280,12 @@ int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const
             const int h = store->find_hand(f, opt.hand);
             filled_of_frame.push_back(h >= 0 && store->hand_filled(f, h) ? 1 : 0);
         }
-    // Peak memory (goal: <= 300 MB for a 10-minute 120 Hz take to BVH): the
-    // store is released once the cache is built; the BVH is streamed from
-    // the solve (no Motion, no whole text); a CSV's table replaces the solve
-    // before its text is built.
-    auto cache = TrackCache::build(*store);
+    // Peak memory (goal: <= 300 MB for a 10-minute 120 Hz take to BVH): a
+    // take's float store is referenced by the cache (no second copy of the
+    // nodes), a recording's double store is released once its cache is
+    // built; the BVH is streamed from the solve (no Motion, no whole text);
+    // a CSV's table replaces the solve before its text is built.
+    auto cache = TrackCache::build(store);
     if (frames.empty()) frames = all_source_frames(store->frames());
     store.reset();  // the cache holds what the solve and the exporters need
     SolveResult r = solve(*cache, frames, opt);
