@@ -16,6 +16,7 @@ debs=(
   libwebsockets-dev libusb-1.0-0-dev     # capture: Leap WebSocket client, USB presence of Leap sensors
   libimgui-dev libglfw3-dev libglm-dev  # editor: Dear ImGui 1.86 (core + backend sources), GLFW 3.3 window, GLM
   xvfb xauth                            # editor: the ui tests open the real window under xvfb-run
+  python3-scipy                         # signals: scipy.signal.filtfilt, the independent reference of the filter tests
 )
 # scripts/test.sh only (ROSEMOTION_SETUP_TESTS=1): the style test's formatter.
 [ "${ROSEMOTION_SETUP_TESTS:-0}" = 1 ] && debs+=(clang-format)

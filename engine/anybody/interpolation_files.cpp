@@ -118,8 +118,16 @@ InterpolationSet make_interpolation_files(const InterpolationRequest& q) {
     if (!store && file_is_take(q.in)) store = read_take_file_store(q.in);
     if (!store) {
         LoadedInput in = load_input(q.in);
-        if (in.kind == InputKind::Bvh) return bvh_interpolation_files(q, *in.bvh, h);
+        if (in.kind == InputKind::Bvh) {
+            if (q.signals)
+                throw InputError(q.in, "--resample, --filter and --max-gap need a recording or take (not a BVH)");
+            return bvh_interpolation_files(q, *in.bvh, h);
+        }
         store = FrameStore::from_take(std::move(*in.take));
+    }
+    if (q.signals) {  // docs/signals.md 5: a recording or take, conditioned (not an edit's clip)
+        if (q.store) throw InputError(q.in, "--resample, --filter and --max-gap are not available for an edit yet");
+        store = condition_store(*store, *q.signals);
     }
     const SolvedInput solved = solve_input(q, std::move(store));
     const SolveResult& r = solved.result;
