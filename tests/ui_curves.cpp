@@ -70,17 +70,19 @@ CsvAngles read_cli_csv(const std::string& path) {
         std::getline(ls, x, ',');
         std::getline(ls, y, ',');
         std::getline(ls, z, ',');
-        a[joint].push_back({std::stod(x), std::stod(y), std::stod(z)});
+        // Empty cells: not measured (the wrist and elbow without arm data).
+        auto num = [](const std::string& v) { return v.empty() ? std::nan("") : std::stod(v); };
+        a[joint].push_back({num(x), num(y), num(z)});
     }
     return a;
 }
 
-// The CLI's CSV of the whole recording with the curves' arm rule (the
-// identity-arm estimate for the wrist and elbow of a recording without arm data).
+// The CLI's CSV of the whole recording with its default arm rule, which the
+// curves follow: the wrist and elbow of frames without arm data are not
+// measured (empty cells; the curves have gaps there).
 CsvAngles cli_csv(const std::string& reference, const std::string& dir) {
     const std::string out = dir + "/cli-" + reference + ".csv";
-    auto r = testutil::run(
-        {testutil::exe(), "convert", kPinch, out, "--reference", reference, "--arm-estimate", "identity"});
+    auto r = testutil::run({testutil::exe(), "convert", kPinch, out, "--reference", reference});
     REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     return read_cli_csv(out);
 }
@@ -92,8 +94,15 @@ void check_equal_to_cli(const AngleModel& m, const CsvAngles& cli) {
         REQUIRE(it != cli.end());
         REQUIRE(static_cast<int>(it->second.size()) == m.frames());
         for (int f = 0; f < m.frames(); ++f)
-            for (int axis = 0; axis < 3; ++axis)
-                REQUIRE(std::abs(m.value(f, {node, axis}) - it->second[static_cast<std::size_t>(f)][axis]) <= 1e-8);
+            for (int axis = 0; axis < 3; ++axis) {
+                const double want = it->second[static_cast<std::size_t>(f)][static_cast<std::size_t>(axis)];
+                if (std::isnan(want)) {  // not measured: a gap in the curve
+                    REQUIRE(std::isnan(m.value(f, {node, axis})));
+                    REQUIRE(!m.measured(f, {node, axis}));
+                } else {
+                    REQUIRE(std::abs(m.value(f, {node, axis}) - want) <= 1e-8);
+                }
+            }
     }
 }
 
@@ -177,8 +186,13 @@ TEST_CASE("ui curves: the range-of-motion table equals the min/max of the CLI's 
         const auto& col = cli.at(m.node_name(r.key.node));
         double lo = 1e300, hi = -1e300;
         for (const auto& v : col)
-            lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]),
-            hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
+            if (!std::isnan(v[static_cast<std::size_t>(r.key.axis)]))
+                lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]),
+                hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
+        if (lo > hi) {  // never measured (the wrist without arm data): no range, empty CSV cells
+            CHECK(std::isnan(r.min));
+            continue;
+        }
         CHECK(r.min == doctest::Approx(lo).epsilon(1e-9));
         CHECK(r.max == doctest::Approx(hi).epsilon(1e-9));
         CHECK(r.range() > 0);
@@ -412,10 +426,9 @@ TEST_CASE(
     }
     // The range-of-motion table is the min/max of the CLI's CSV of the range.
     const CsvAngles cli = [&] {
-        // The curves (and so the table) show the identity-arm estimate for
-        // the wrist and elbow of a recording without arm data; the CLI's
-        // CSV leaves those cells empty unless asked for it.
-        auto r = testutil::run({testutil::exe(), "convert", edit, dir + "/rom.csv", "--arm-estimate", "identity"});
+        // The CLI's default arm rule, as the curves: the wrist and elbow of
+        // frames without arm data are empty cells (gaps in the curves).
+        auto r = testutil::run({testutil::exe(), "convert", edit, dir + "/rom.csv"});
         REQUIRE_MESSAGE(r.exit_code == 0, r.err);
         return read_cli_csv(dir + "/rom.csv");
     }();
@@ -423,8 +436,13 @@ TEST_CASE(
     for (const RomRow& r : m.rom(app->curves().curves)) {
         double lo = 1e300, hi = -1e300;
         for (const auto& v : cli.at(m.node_name(r.key.node)))
-            lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]),
-            hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
+            if (!std::isnan(v[static_cast<std::size_t>(r.key.axis)]))
+                lo = std::min(lo, v[static_cast<std::size_t>(r.key.axis)]),
+                hi = std::max(hi, v[static_cast<std::size_t>(r.key.axis)]);
+        if (lo > hi) {  // never measured in the range
+            CHECK(std::isnan(r.min));
+            continue;
+        }
         CHECK(r.min == doctest::Approx(lo).epsilon(1e-9));
         CHECK(r.max == doctest::Approx(hi).epsilon(1e-9));
     }

@@ -137,7 +137,16 @@ TEST_CASE("ui viewport: reference ghost, a second file as ghost, trail and label
     CHECK(s.ghosts[0].joints[5].position.y == cli.ghosts[0].joints[5].position.y);
     CHECK(s.figures[0].joints[7].position.x == anim.figures(sf)[0].joints[7].position.x);
     REQUIRE(s.trails.size() == 1);
-    CHECK(s.trails[0].points.size() == cli.trails[0].points.size());
+    // The trail stops at the cut: it starts at the segment's first frame
+    // (source frame 30), not in the frames the cut removed.
+    REQUIRE(app->source().source_frame(app->source().run_start(p)) == 30);
+    REQUIRE(cli.trails.size() == 1);
+    CHECK(s.trails[0].points.size() < cli.trails[0].points.size());
+    ro.trail_first_frame = app->source().animation_frame(app->source().run_start(p));
+    const render::Scene cut = render::build_scene({anim, std::nullopt}, ro, sf);
+    REQUIRE(cut.trails.size() == 1);
+    CHECK(s.trails[0].points.size() == cut.trails[0].points.size());
+    CHECK(s.trails[0].points.front().x == cut.trails[0].points.front().x);
     CHECK(s.trails[0].points.size() > 20);
     CHECK(s.show_labels);
 

@@ -67,7 +67,8 @@ void AngleModel::solve_in_background(std::vector<int> source_frames, SourceTimeF
         } catch (const InputError& e) {
             j->error = e.what();
         }
-        build_levels(j->result, j->levels);
+        j->measured = measured_of(j->result);
+        build_levels(j->result, j->measured, j->levels);
         j->done = true;
     });
     job_ = std::move(job);
@@ -87,6 +88,8 @@ bool AngleModel::poll() {
     frames_ = std::move(job_->frames);
     result_ = std::move(job_->result);
     error_ = std::move(job_->error);
+    measured_ = std::move(job_->measured);
+    unmeasured_ = static_cast<int>(std::count(measured_.begin(), measured_.end(), 0));
     for (int i = 0; i < 2; ++i) levels_[i] = std::move(job_->levels[i]);
     // Times on the main thread: the mapping reads the clip's file.
     retime(std::move(job_->time_of));
@@ -119,7 +122,27 @@ void AngleModel::solve(std::vector<int> source_frames, SourceTimeFn time_of) {
     rebuild();
 }
 
+void AngleModel::rebuild() {
+    measured_ = measured_of(result_);
+    unmeasured_ = static_cast<int>(std::count(measured_.begin(), measured_.end(), 0));
+    build_levels(result_, measured_, levels_);
+    ++generation_;
+}
+
+// As angles_of(r, ArmEstimate::NotMeasured) (solve/angles.hpp), without
+// copying the angles: the has-arm flag of each accepted frame's cache row.
+std::vector<std::uint8_t> AngleModel::measured_of(const SolveResult& r) {
+    std::vector<std::uint8_t> out;
+    if (!r.track.arm_estimated || !r.track.bases.rows_) return out;
+    const HandTrackRows& rows = *r.track.bases.rows_;
+    out.resize(static_cast<std::size_t>(r.frames()));
+    for (int f = 0; f < r.frames(); ++f)
+        out[static_cast<std::size_t>(f)] = rows.cache->has_arm(rows.side, rows.rows[static_cast<std::size_t>(f)]);
+    return out;
+}
+
 void AngleModel::retime(SourceTimeFn time_of) {
+    ++generation_;
     time_of_ = std::move(time_of);
     times_.clear();
     if (!cache_) return;
@@ -136,9 +159,12 @@ int AngleModel::frame_of_source(int source_frame) const {
     return it != sf.end() && *it == source_frame ? static_cast<int>(it - sf.begin()) : -1;
 }
 
-double AngleModel::value(int f, CurveKey k) const { return value_of(result_, f, k, anybody_); }
+double AngleModel::value(int f, CurveKey k) const { return value_of(result_, measured_, f, k, anybody_); }
 
-double AngleModel::value_of(const SolveResult& r, int f, CurveKey k, bool anybody) {
+double AngleModel::value_of(const SolveResult& r, const std::vector<std::uint8_t>& measured, int f, CurveKey k,
+                            bool anybody) {
+    if ((k.node == 1 || k.node == 2) && !measured.empty() && !measured[static_cast<std::size_t>(f)])
+        return std::numeric_limits<double>::quiet_NaN();
     const double v = r.angles(f, k.node)[k.axis];
     if (!anybody) return v;
     // docs/anyscript.md (format_interpolation_files): the elbow not negated,
@@ -150,7 +176,8 @@ double AngleModel::value_of(const SolveResult& r, int f, CurveKey k, bool anybod
 
 // The min/max pyramid: blocks of 16, 256, 4096, 65536 frames, for the
 // degrees and for the AnyBody values.
-void AngleModel::build_levels(const SolveResult& r, std::vector<Pyramid> (&levels_out)[2]) {
+void AngleModel::build_levels(const SolveResult& r, const std::vector<std::uint8_t>& measured,
+                              std::vector<Pyramid> (&levels_out)[2]) {
     const int n = r.frames();
     for (int which = 0; which < 2; ++which) {
         auto& levels = levels_out[which];
@@ -165,7 +192,8 @@ void AngleModel::build_levels(const SolveResult& r, std::vector<Pyramid> (&level
             if (levels.empty()) {
                 for (int f = 0; f < n; ++f)
                     for (int s = 0; s < kSlots; ++s) {
-                        const float v = static_cast<float>(value_of(r, f, {s / 3, s % 3}, anybody));
+                        const float v = static_cast<float>(value_of(r, measured, f, {s / 3, s % 3}, anybody));
+                        if (std::isnan(v)) continue;  // not measured: left out
                         const std::size_t i = static_cast<std::size_t>(f / block) * kSlots + s;
                         p.lo[i] = std::min(p.lo[i], v);
                         p.hi[i] = std::max(p.hi[i], v);
@@ -200,8 +228,10 @@ void AngleModel::min_max(CurveKey k, int f0, int f1, double& lo, double& hi) con
             --L;
         if (L < 0) {
             const double v = value(f, k);
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
+            if (!std::isnan(v)) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
             ++f;
             continue;
         }
@@ -224,9 +254,11 @@ std::vector<RomRow> AngleModel::rom(const std::vector<CurveKey>& keys) const {
         r.max = std::numeric_limits<double>::lowest();
         for (int f = 0; f < frames(); ++f) {
             const double v = value(f, k);
+            if (std::isnan(v)) continue;  // not measured
             r.min = std::min(r.min, v);
             r.max = std::max(r.max, v);
         }
+        if (r.min > r.max) r.min = r.max = std::numeric_limits<double>::quiet_NaN();
         rows.push_back(r);
     }
     return rows;
@@ -237,8 +269,11 @@ std::string AngleModel::rom_csv(const std::vector<CurveKey>& keys) const {
         anybody_ ? "joint,axis,min,max,range (AnyBody values)\n" : "joint,axis,min_deg,max_deg,range_deg\n";
     char b[256];
     for (const RomRow& r : rom(keys)) {
-        std::snprintf(b, sizeof b, "%s,%s,%.3f,%.3f,%.3f\n", node_name(r.key.node).c_str(), axis_name(r.key.axis),
-                      r.min, r.max, r.range());
+        if (std::isnan(r.min))  // not measured in any frame: empty, as in the CLI's CSV
+            std::snprintf(b, sizeof b, "%s,%s,,,\n", node_name(r.key.node).c_str(), axis_name(r.key.axis));
+        else
+            std::snprintf(b, sizeof b, "%s,%s,%.3f,%.3f,%.3f\n", node_name(r.key.node).c_str(), axis_name(r.key.axis),
+                          r.min, r.max, r.range());
         out += b;
     }
     return out;

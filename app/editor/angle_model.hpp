@@ -5,7 +5,10 @@
 // 120 Hz take solves in tens of ms).
 //
 // Values are degrees (docs/angles.md 3: X, Y, Z rotation of each node
-// relative to the reference pose). With anybody_values() the values are
+// relative to the reference pose). As in the command line's CSV and the
+// exports (ArmEstimate::NotMeasured, docs/skeleton.md 6.1), the wrist (hand
+// node) and elbow of frames without arm data are not measured: value() is
+// NaN there and min_max() and rom() leave those frames out. With anybody_values() the values are
 // those written into the AnyBody interpolation files (docs/anyscript.md:
 // fingers and wrist negated, elbow pronation = 95 + Z; 2 decimals).
 //
@@ -19,6 +22,7 @@
 #include "solve/track_cache.hpp"
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -111,11 +115,21 @@ public:
     double time_s(int f) const { return times_[static_cast<std::size_t>(f)]; }
     const std::vector<double>& times() const { return times_; }
     /// The value shown of a curve at accepted frame f (degrees; AnyBody
-    /// transform applied when anybody_values()).
+    /// transform applied when anybody_values()); NaN where not measured.
     double value(int f, CurveKey k) const;
+    /// False for the wrist and elbow of a frame without arm data.
+    bool measured(int f, CurveKey k) const {
+        return (k.node != 1 && k.node != 2) || measured_.empty() || measured_[static_cast<std::size_t>(f)] != 0;
+    }
+    /// Accepted frames whose wrist and elbow are not measured.
+    int unmeasured_frames() const { return unmeasured_; }
     /// Min and max of a curve over accepted frames [f0, f1) (f0 < f1), from
-    /// a min/max pyramid: O(log n) per call whatever the span.
+    /// a min/max pyramid: O(log n) per call whatever the span. Frames not
+    /// measured are left out; none measured: lo > hi.
     void min_max(CurveKey k, int f0, int f1, double& lo, double& hi) const;
+    /// Changes whenever the shown values change (a solve taken in, a new
+    /// time axis, the AnyBody toggle): the curves keep their envelope until then.
+    long generation() const { return generation_ * 2 + (anybody_ ? 1 : 0); }
 
     /// Range of motion of each curve over the whole solve.
     std::vector<RomRow> rom(const std::vector<CurveKey>& keys) const;
@@ -132,14 +146,20 @@ private:
         int block = 1;
         std::vector<float> lo, hi;  // per block, per curve slot (frames/block x 81)
     };
-    static double value_of(const SolveResult& r, int f, CurveKey k, bool anybody);
-    static void build_levels(const SolveResult& r, std::vector<Pyramid> (&levels)[2]);
-    void rebuild() { build_levels(result_, levels_); }
+    static double value_of(const SolveResult& r, const std::vector<std::uint8_t>& measured, int f, CurveKey k,
+                           bool anybody);
+    /// Per accepted frame: has arm data (empty: all have, or the frames
+    /// without are the identity-arm estimate on purpose).
+    static std::vector<std::uint8_t> measured_of(const SolveResult& r);
+    static void build_levels(const SolveResult& r, const std::vector<std::uint8_t>& measured,
+                             std::vector<Pyramid> (&levels)[2]);
+    void rebuild();
     // A background solve: the thread fills it, poll() takes it in.
     struct Job {
         std::vector<int> frames;
         SourceTimeFn time_of;
         SolveResult result;
+        std::vector<std::uint8_t> measured;
         std::vector<Pyramid> levels[2];
         std::string error;
         std::atomic<bool> done{false};
@@ -157,6 +177,9 @@ private:
     std::vector<int> frames_;
     SourceTimeFn time_of_;
     SolveResult result_;
+    std::vector<std::uint8_t> measured_;
+    int unmeasured_ = 0;
+    long generation_ = 0;
     std::vector<double> times_;
     std::vector<Pyramid> levels_[2];  // [0] degrees, [1] AnyBody values
 };

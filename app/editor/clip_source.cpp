@@ -49,4 +49,10 @@ std::vector<render::Figure> ClipSource::figures(int p) const {
     return file_->figures(source_frame(p));
 }
 
+int ClipSource::run_start(int p) const {
+    const Clip& c = clip();
+    if (c.segments().empty()) return 0;
+    return c.segment_start(c.segment_of(p));
+}
+
 }  // namespace rosemotion::editor

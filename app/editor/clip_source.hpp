@@ -67,6 +67,7 @@ public:
     const std::vector<std::string>& warnings() const override { return file_->warnings(); }
     const render::Animation& animation() const override { return file_->animation(); }
     int animation_frame(int p) const override { return file_->animation_frame(source_frame(p)); }
+    int run_start(int p) const override;
     std::shared_ptr<const FrameStore> store() const override { return file_->store(); }
 
 private:

@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace rosemotion::editor {
 
@@ -137,6 +138,111 @@ void CurvesPanel::draw_toolbar(AngleModel* model) {
         ImGui::SameLine(0, 16);
         ImGui::TextDisabled("solving the new range\xE2\x80\xA6");
     }
+    // Why the wrist and elbow have gaps (the rule of the CLI's CSV and the exports).
+    const bool arm_curve =
+        std::any_of(curves.begin(), curves.end(), [](CurveKey k) { return k.node == 1 || k.node == 2; });
+    if (arm_curve && model->unmeasured_frames() > 0) {
+        ImGui::SameLine(0, 16);
+        ImGui::TextColored(ImVec4(0.86f, 0.67f, 0.24f, 1), "Wrist, elbow: no arm data");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip(
+                "The recording has no arm data in %d frames: the wrist and elbow angles are not\n"
+                "measured there, so their curves have gaps, as the CSV export leaves those cells empty\n"
+                "(rosemotion convert --arm-estimate identity writes the original program's estimate).",
+                model->unmeasured_frames());
+    }
+}
+
+// Consecutive accepted frames f-1, f are joined by the curve unless the
+// hand was lost between them (a time gap) or a cut lies between them.
+bool CurvesPanel::joined(const AngleModel& m, int f, double gap_s) const {
+    const double ta = m.time_s(f - 1), tb = m.time_s(f);
+    if (tb - ta > gap_s) return false;
+    for (double c : cuts_s_)
+        if (c > ta && c < tb) return false;
+    return true;
+}
+
+void CurvesPanel::update_envelope(const AngleModel& m, const TimelineGeometry& g, double gap_s) {
+    if (env_.generation == m.generation() && env_.x0 == g.x0 && env_.x1 == g.x1 && env_.t0 == g.t0 && env_.t1 == g.t1 &&
+        env_.gap_s == gap_s && env_.curves == curves && env_.cuts == cuts_s_)
+        return;
+    ++envelope_builds_;
+    env_ = {m.generation(), g.x0, g.x1, g.t0, g.t1, gap_s, curves, cuts_s_, 1e300, -1e300, {}, {}};
+    for (const CurveKey& k : curves) {
+        double a, b;
+        m.min_max(k, 0, m.frames(), a, b);
+        if (a <= b) env_.lo = std::min(env_.lo, a), env_.hi = std::max(env_.hi, b);
+    }
+    const std::vector<double>& times = m.times();
+    auto frame_at = [&](double t) {
+        return static_cast<int>(std::lower_bound(times.begin(), times.end(), t) - times.begin());
+    };
+    const int columns = std::max(0, static_cast<int>(g.x1 - g.x0));
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (const CurveKey& k : curves) {
+        std::vector<float> lo(static_cast<std::size_t>(columns), nan), hi(static_cast<std::size_t>(columns), nan);
+        int f = frame_at(g.t0);
+        for (int c = 0; c < columns; ++c) {
+            const int f_end = frame_at(g.time_at(g.x0 + static_cast<float>(c + 1)));
+            if (f_end <= f) continue;
+            double a, b;
+            m.min_max(k, f, f_end, a, b);
+            // Joined to the previous column's last sample.
+            if (f > 0 && joined(m, f, gap_s) && m.measured(f - 1, k)) {
+                const double p = m.value(f - 1, k);
+                a = std::min(a, p), b = std::max(b, p);
+            }
+            if (a <= b)
+                lo[static_cast<std::size_t>(c)] = static_cast<float>(a),
+                hi[static_cast<std::size_t>(c)] = static_cast<float>(b);
+            f = f_end;
+        }
+        env_.a.push_back(std::move(lo));
+        env_.b.push_back(std::move(hi));
+    }
+}
+
+// Zoomed in (fewer frames than pixel columns): lines through the samples,
+// broken where the hand was lost, at cuts and where a value is not
+// measured. Else the cached envelope: min..max per pixel column.
+void CurvesPanel::draw_curve_lines(ImDrawList* dl, const AngleModel& m, const TimelineGeometry& g, double gap_s,
+                                   float top, float bottom) {
+    const std::vector<double>& times = m.times();
+    auto frame_at = [&](double t) {
+        return static_cast<int>(std::lower_bound(times.begin(), times.end(), t) - times.begin());
+    };
+    auto y_of = [&](double v) { return bottom - static_cast<float>((v - y0_) / (y1_ - y0_)) * (bottom - top); };
+    const int fa = std::max(0, frame_at(g.t0) - 1), fb = std::min(m.frames(), frame_at(g.t1) + 1);
+    const int columns = static_cast<int>(g.x1 - g.x0);
+    for (std::size_t ci = 0; ci < curves.size(); ++ci) {
+        const CurveKey k = curves[ci];
+        const ImU32 col = colour(ci);
+        if (fb - fa <= columns) {
+            std::vector<ImVec2> pts;
+            auto flush = [&] {
+                if (pts.size() > 1) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 1.6f);
+                pts.clear();
+            };
+            for (int f = fa; f < fb; ++f) {
+                if (!m.measured(f, k)) {
+                    flush();
+                    continue;
+                }
+                if (!pts.empty() && !joined(m, f, gap_s)) flush();
+                pts.push_back(ImVec2(g.x_of(times[static_cast<std::size_t>(f)]), y_of(m.value(f, k))));
+            }
+            flush();
+            continue;
+        }
+        const std::vector<float>& a = env_.a[ci];
+        const std::vector<float>& b = env_.b[ci];
+        for (std::size_t c = 0; c < a.size(); ++c) {
+            if (std::isnan(a[c])) continue;
+            const float x = g.x0 + static_cast<float>(c) + 0.5f;
+            dl->AddRectFilled(ImVec2(x - 0.8f, y_of(b[c]) - 0.8f), ImVec2(x + 0.8f, y_of(a[c]) + 0.8f), col);
+        }
+    }
 }
 
 // The plot: grid with degree and second labels, the curves (envelope per
@@ -158,12 +264,10 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
         return;
     }
     // y range: all shown curves over the whole solve (stable while panning).
-    double lo = 1e300, hi = -1e300;
-    for (const CurveKey& k : curves) {
-        double a, b;
-        m.min_max(k, 0, m.frames(), a, b);
-        lo = std::min(lo, a), hi = std::max(hi, b);
-    }
+    const double gap_s = std::max(0.25, 10 * source.mean_interval_s());
+    update_envelope(m, g, gap_s);
+    double lo = env_.lo, hi = env_.hi;
+    if (lo > hi) lo = -1, hi = 1;  // nothing measured in any shown curve
     if (hi - lo < 1) lo -= 0.5, hi += 0.5;
     const double pad = (hi - lo) * 0.08;
     y0_ = lo - pad, y1_ = hi + pad;
@@ -191,46 +295,17 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     }
     (void)px_per_s;
 
-    // Curves.
+    // Curves, then the cut points as on the timeline (dashed).
     const std::vector<double>& times = m.times();
     auto frame_at = [&](double t) {
         return static_cast<int>(std::lower_bound(times.begin(), times.end(), t) - times.begin());
     };
-    const int fa = std::max(0, frame_at(g.t0) - 1), fb = std::min(m.frames(), frame_at(g.t1) + 1);
-    const double gap_s = std::max(0.25, 10 * source.mean_interval_s());
     dl->PushClipRect(ImVec2(x0, top), ImVec2(x1, bottom), true);
-    const int columns = static_cast<int>(x1 - x0);
-    for (std::size_t ci = 0; ci < curves.size(); ++ci) {
-        const CurveKey k = curves[ci];
-        const ImU32 col = colour(ci);
-        if (fb - fa <= columns) {  // lines through the samples
-            std::vector<ImVec2> pts;
-            for (int f = fa; f < fb; ++f) {
-                if (!pts.empty() &&
-                    times[static_cast<std::size_t>(f)] - times[static_cast<std::size_t>(f - 1)] > gap_s) {
-                    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 1.6f);
-                    pts.clear();
-                }
-                pts.push_back(ImVec2(g.x_of(times[static_cast<std::size_t>(f)]), y_of(m.value(f, k))));
-            }
-            if (pts.size() > 1) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 1.6f);
-        } else {  // min..max per pixel column, joined to the previous column's last sample
-            int f = frame_at(g.t0);
-            for (int c = 0; c < columns; ++c) {
-                const int f_end = frame_at(g.time_at(x0 + static_cast<float>(c + 1)));
-                if (f_end <= f) continue;
-                double a, b;
-                m.min_max(k, f, f_end, a, b);
-                if (f > 0 && times[static_cast<std::size_t>(f)] - times[static_cast<std::size_t>(f - 1)] <= gap_s) {
-                    const double p = m.value(f - 1, k);
-                    a = std::min(a, p), b = std::max(b, p);
-                }
-                const float x = x0 + static_cast<float>(c) + 0.5f;
-                const float ya = y_of(a), yb = y_of(b);
-                dl->AddRectFilled(ImVec2(x - 0.8f, yb - 0.8f), ImVec2(x + 0.8f, ya + 0.8f), col);
-                f = f_end;
-            }
-        }
+    draw_curve_lines(dl, m, g, gap_s, top, bottom);
+    for (double c : cuts_s_) {
+        const float x = std::round(g.x_of(c)) + 0.5f;
+        for (float y = top; y < bottom; y += 6)
+            dl->AddLine(ImVec2(x, y), ImVec2(x, std::min(y + 3, bottom)), palette::rgba(235, 110, 90), 1.5f);
     }
     // Outside in/out (not solved, not exported): dimmed as on the timeline.
     if (in_s > g.t0) dl->AddRectFilled(ImVec2(x0, top), ImVec2(g.x_of(in_s), bottom), palette::rgba(10, 11, 13, 130));
@@ -242,17 +317,21 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     const bool near = std::abs(times[static_cast<std::size_t>(fcur)] - transport.time_s()) <= gap_s;
     if (near)
         for (std::size_t ci = 0; ci < curves.size(); ++ci)
-            dl->AddCircleFilled(ImVec2(px, y_of(m.value(fcur, curves[ci]))), 3.5f, colour(ci));
+            if (m.measured(fcur, curves[ci]))
+                dl->AddCircleFilled(ImVec2(px, y_of(m.value(fcur, curves[ci]))), 3.5f, colour(ci));
     dl->PopClipRect();
 
     // Legend, top right: swatch, name, value at the playhead.
     float lw = 0;
     std::vector<std::string> texts;
     for (const CurveKey& k : curves) {
-        char v[32];
+        char v[48];
         double val = near ? m.value(fcur, k) : 0.0;
         if (std::abs(val) < 0.005) val = 0;  // no "-0.00"
-        std::snprintf(v, sizeof v, near ? "  %7.2f\xC2\xB0" : "       \xE2\x80\x93", val);
+        if (near && !m.measured(fcur, k))
+            std::snprintf(v, sizeof v, "  not measured");
+        else
+            std::snprintf(v, sizeof v, near ? "  %7.2f\xC2\xB0" : "       \xE2\x80\x93", val);
         texts.push_back(label(m, k) + v);
         lw = std::max(lw, ImGui::CalcTextSize(texts.back().c_str()).x);
     }
@@ -276,7 +355,8 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
 }
 
 void CurvesPanel::draw(const LayoutRects::Rect& r, AngleModel* model, const MotionSource& source, Transport& transport,
-                       const TimelineGeometry& g, double in_s, double out_s) {
+                       const TimelineGeometry& g, double in_s, double out_s, const std::vector<double>& cuts_s) {
+    cuts_s_ = cuts_s;
     ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
     ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
     ImGui::PushStyleColor(ImGuiCol_WindowBg, ImGui::ColorConvertU32ToFloat4(palette::kWindow));

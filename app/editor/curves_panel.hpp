@@ -13,6 +13,8 @@
 #include "editor/angle_model.hpp"
 #include "editor/editor_app.hpp"
 
+#include <imgui.h>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,8 +33,10 @@ public:
     /// seeks `transport`; a reference or hand change re-solves the model
     /// over its current source frames. `in_s`..`out_s` is the in/out range
     /// on the time axis (what the model solved); outside it the plot is dimmed.
+    /// `cuts_s`: the clip's cut points on the time axis (drawn as on the
+    /// timeline; curves are not joined across them).
     void draw(const LayoutRects::Rect& r, AngleModel* model, const MotionSource& source, Transport& transport,
-              const TimelineGeometry& g, double in_s, double out_s);
+              const TimelineGeometry& g, double in_s, double out_s, const std::vector<double>& cuts_s = {});
     /// The range-of-motion window (when rom_open).
     void draw_rom(AngleModel* model);
     /// Where the plot was drawn in the last frame (window pixels).
@@ -47,6 +51,9 @@ public:
     float reference_item_y(int i) const {
         return ref_combo_.y + ref_combo_.h + item_pad_ + (static_cast<float>(i) + 0.5f) * item_h_;
     }
+    /// Times the per-column envelope was computed (tests: playing and
+    /// scrubbing reuse it; zoom, pan, an edit or a new solve recompute it).
+    long envelope_builds() const { return envelope_builds_; }
     /// Legend text of a curve, e.g. "Index 2 · X".
     static std::string label(const AngleModel& model, CurveKey k);
     /// The node whose name (for the right hand) ends in `suffix` (e.g. "HandIndex2"); -1 if none.
@@ -56,6 +63,25 @@ private:
     void draw_toolbar(AngleModel* model);
     void draw_plot(AngleModel& model, const MotionSource& source, Transport& transport, const TimelineGeometry& g,
                    double in_s, double out_s);
+    // The min..max of each curve per pixel column of the plot (NaN: no
+    // measured frame there), kept while the model, curves, x axis and cuts
+    // stay the same, so playing and scrubbing do not recompute it.
+    struct Envelope {
+        long generation = -1;
+        float x0 = 0, x1 = 0;
+        double t0 = 0, t1 = 0, gap_s = 0;
+        std::vector<CurveKey> curves;
+        std::vector<double> cuts;
+        double lo = 0, hi = 0;                 // y range of all curves over the whole solve
+        std::vector<std::vector<float>> a, b;  // per curve, per column
+    };
+    void update_envelope(const AngleModel& m, const TimelineGeometry& g, double gap_s);
+    void draw_curve_lines(ImDrawList* dl, const AngleModel& m, const TimelineGeometry& g, double gap_s, float top,
+                          float bottom);
+    bool joined(const AngleModel& m, int f, double gap_s) const;
+    Envelope env_;
+    long envelope_builds_ = 0;
+    std::vector<double> cuts_s_;
     LayoutRects::Rect plot_, ref_combo_;
     float item_pad_ = 0, item_h_ = 0;
     double y0_ = -90, y1_ = 90;

@@ -47,7 +47,15 @@ void EditorApp::sync_angles() {
 void EditorApp::draw_curves(const LayoutRects::Rect& r) {
     curves_rect_ = r;
     const Clip& c = source_->clip();
-    curves_->draw(r, angles_.get(), *source_, transport_, timeline_, source_->time_s(c.in()), source_->time_s(c.out()));
+    // The cut points where the timeline draws them: between the last frame
+    // of a segment and the first of the next.
+    std::vector<double> cuts;
+    for (int i = 1; i < static_cast<int>(c.segments().size()); ++i) {
+        const int p = c.segment_start(i);
+        cuts.push_back(0.5 * (source_->time_s(p - 1) + source_->time_s(p)));
+    }
+    curves_->draw(r, angles_.get(), *source_, transport_, timeline_, source_->time_s(c.in()), source_->time_s(c.out()),
+                  cuts);
 }
 
 }  // namespace rosemotion::editor

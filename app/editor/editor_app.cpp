@@ -132,7 +132,11 @@ bool EditorApp::frame(bool capture) {
     shortcuts();
     draw_ui(dt);
     ImGui::Render();
-    host_->render_frame();
+    // The viewport's texture changed when it was drawn in this frame.
+    const long draws = viewport_->draws();
+    const ImTextureID view_tex = viewport_->texture_id();
+    host_->render_frame([&](ImTextureID t) { return t != view_tex || draws != shown_draws_; });
+    shown_draws_ = draws;
     if (player_)
         for (const std::string& path : player_->screenshots()) {
             render::write_png(path, host_->read_frame());
@@ -233,7 +237,10 @@ void EditorApp::shortcuts() {
         if (ImGui::IsKeyPressed(GLFW_KEY_4, false)) viewport_->apply_preset(render::ViewPreset::Sensor);
         if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) viewport_->frame_figures(transport_.frame());
         if (ImGui::IsKeyPressed(GLFW_KEY_G, false)) viewport_->options().grid = !viewport_->options().grid;
-        if (ImGui::IsKeyPressed(GLFW_KEY_C, false)) curves_shown_ = !curves_shown_;
+        if (ImGui::IsKeyPressed(GLFW_KEY_C, false)) {
+            curves_shown_ = !curves_shown_;
+            curves_chosen_ = true;
+        }
     }
     if (ImGui::IsKeyPressed(GLFW_KEY_F1, false) || ImGui::IsKeyPressed(GLFW_KEY_SLASH, false)) help_open_ = !help_open_;
     if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) help_open_ = false;

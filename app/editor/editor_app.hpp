@@ -279,6 +279,7 @@ private:
     LayoutRects layout_;
     render::Image capture_;
     int frame_index_ = 0;
+    long shown_draws_ = -1;  // the viewport's draws() when the window was last drawn
     bool quit_ = false, help_open_ = false, scrubbing_ = false, capture_on_quit_ = false;
     double view_t0_ = 0, view_t1_ = -1;  // the timeline's visible time range; t1 < 0: the whole take
     double fps_smoothed_ = 0;
@@ -291,8 +292,10 @@ private:
     std::shared_ptr<AngleModel> angles_;  // curves_panel.hpp, export_panel.hpp
     std::unique_ptr<CurvesPanel> curves_;
     std::unique_ptr<ExportPanel> export_;
-    bool curves_shown_ = false;  // View > Joint-angle curves
-    struct AnglesKey {           // what the angles were solved for
+    // View > Joint-angle curves: shown when a file with angles opens, until
+    // the user toggles them (C, the menu); then their choice stays.
+    bool curves_shown_ = false, curves_chosen_ = false;
+    struct AnglesKey {  // what the angles were solved for
         std::vector<Segment> segments;
         int in = -1, out = -1, clip = -1;
         bool operator==(const AnglesKey&) const = default;

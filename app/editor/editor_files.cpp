@@ -122,6 +122,7 @@ void EditorApp::install(Loaded l) {
     }
     if (angles_) l.angles->set_anybody_values(angles_->anybody_values());
     angles_ = std::move(l.angles);
+    if (!curves_chosen_) curves_shown_ = angles_ && angles_->available();
     angles_key_ = {};
     sync_angles();
     transport_ = Transport{};

@@ -1,5 +1,7 @@
 #include "editor/editor_host.hpp"
 
+#include "editor/damage.hpp"
+
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
@@ -8,14 +10,22 @@
 
 namespace rosemotion::editor {
 
-void EditorHost::render_frame() {
+EditorHost::EditorHost() = default;
+EditorHost::~EditorHost() = default;
+
+void EditorHost::release_canvas() { partial_.reset(); }
+
+long EditorHost::damage_pixels() const {
+    return partial_ ? partial_->last_damage_pixels() : static_cast<long>(width()) * height();
+}
+
+void EditorHost::render_frame(const std::function<bool(ImTextureID)>& texture_changed) {
     const render::GlApi& g = gl();
-    g.BindFramebuffer(GL_FRAMEBUFFER, 0);
-    g.Viewport(0, 0, width(), height());
-    g.ClearColor(0, 0, 0, 1);
-    g.Clear(GL_COLOR_BUFFER_BIT);
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    finish_frame();
+    if (!partial_) partial_ = std::make_unique<PartialRenderer>(g, keeps_frame());
+    const ImTextureID font = ImGui::GetIO().Fonts->TexID;
+    auto changed = [&](ImTextureID t) { return t != font && (!texture_changed || texture_changed(t)); };
+    partial_->render(width(), height(), changed, !partial_on_);
+    if (partial_->last_damage_pixels() > 0) finish_frame();  // else the picture is the last one
 }
 
 render::Image EditorHost::read_frame() const {

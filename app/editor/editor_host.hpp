@@ -17,15 +17,21 @@
 #include "render/gl_api.hpp"
 #include "render/image.hpp"
 
+#include <imgui.h>
+
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace rosemotion::editor {
 
+class PartialRenderer;
+
 class EditorHost {
 public:
-    virtual ~EditorHost() = default;
+    EditorHost();
+    virtual ~EditorHost();
 
     /// The context's proc-address loader (the context is current on the
     /// thread that created the host).
@@ -51,8 +57,15 @@ public:
     virtual double frame_time_s() const = 0;
     /// Draws ImGui's draw data (after ImGui::Render) into the default
     /// framebuffer, the same in both hosts; then finish_frame(). Then
-    /// read_frame() may be called, then present().
-    void render_frame();
+    /// read_frame() may be called, then present(). Only what changed since
+    /// the last frame is drawn again, into a canvas copied to the window
+    /// (damage.hpp); `texture_changed` says which textures' content changed
+    /// (none given: every texture but the font atlas is taken as changed).
+    void render_frame(const std::function<bool(ImTextureID)>& texture_changed = {});
+    /// Off: every frame is drawn whole (tests compare the two).
+    void set_partial_redraw(bool on) { partial_on_ = on; }
+    /// Pixels drawn again in the last frame.
+    long damage_pixels() const;
     /// The frame just drawn, RGBA8, top row first.
     render::Image read_frame() const;
     /// Shows the frame (swaps buffers; nothing headless).
@@ -64,6 +77,11 @@ public:
     /// decides whether to close: it may ask about unsaved changes first).
     virtual bool take_close_request() { return false; }
 
+    /// True when the default framebuffer keeps its pixels from one frame to
+    /// the next (headless: OSMesa's buffer), so partial redraws go straight
+    /// into it; a window's back buffer does not (a canvas is copied to it).
+    virtual bool keeps_frame() const { return false; }
+
     /// Framebuffer size in pixels.
     virtual int width() const = 0;
     virtual int height() const = 0;
@@ -71,6 +89,12 @@ public:
 protected:
     /// After the frame is drawn (headless: glFinish, so the picture is complete).
     virtual void finish_frame() {}
+    /// Frees the canvas; hosts call it while their context is current (shutdown_imgui).
+    void release_canvas();
+
+private:
+    std::unique_ptr<PartialRenderer> partial_;
+    bool partial_on_ = true;
 };
 
 struct HostOptions {

@@ -199,7 +199,7 @@ float EditorApp::draw_menu_bar() {
             ImGui::MenuItem("Grid", "G", &viewport_->options().grid);
             ImGui::MenuItem("Orientation gizmo", nullptr, &viewport_->options().axes);
             ImGui::MenuItem("Joint labels", nullptr, &viewport_->options().labels);
-            ImGui::MenuItem("Joint-angle curves", "C", &curves_shown_);
+            if (ImGui::MenuItem("Joint-angle curves", "C", &curves_shown_)) curves_chosen_ = true;
             ImGui::EndMenu();
         }
         if (ImGui::BeginMenu("Playback")) {

@@ -93,6 +93,7 @@ public:
     }
     void shutdown_imgui() override {
         if (!imgui_ready_) return;
+        release_canvas();
         ImGui_ImplOpenGL3_Shutdown();
         ImGui_ImplGlfw_Shutdown();
         imgui_ready_ = false;

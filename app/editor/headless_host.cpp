@@ -30,6 +30,7 @@ public:
     const render::GlApi& gl() const override { return gl_; }
     std::string description() const override { return context_.description(); }
     bool headless() const override { return true; }
+    bool keeps_frame() const override { return true; }
     int width() const override { return context_.width(); }
     int height() const override { return context_.height(); }
 
@@ -69,6 +70,7 @@ public:
     }
     void shutdown_imgui() override {
         if (!imgui_ready_) return;
+        release_canvas();
         ImGui_ImplOpenGL3_Shutdown();
         imgui_ready_ = false;
     }

@@ -52,6 +52,10 @@ public:
     /// frame shown at `frame` (a clip maps its positions to source frames).
     virtual const render::Animation& animation() const = 0;
     virtual int animation_frame(int frame) const { return frame; }
+    /// The first frame of the unbroken run that `frame` is in: the frames
+    /// from it to `frame` follow each other in the file (a clip: the start
+    /// of the segment, so a joint trail stops at a cut).
+    virtual int run_start(int /*frame*/) const { return 0; }
     /// The file's frames, shared with the angles and the exports (Leap
     /// recordings and takes); nullptr for a BVH file.
     virtual std::shared_ptr<const FrameStore> store() const { return nullptr; }

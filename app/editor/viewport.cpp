@@ -120,7 +120,9 @@ render::ViewOptions Viewport3D::scene_options() const {
 // The scene builder's scene of the source frame behind the position, the
 // picked joint drawn as a label even with labels off.
 Scene Viewport3D::scene_of(int frame) const {
-    Scene s = build_scene(scene_inputs(), scene_options(), source_.animation_frame(frame));
+    render::ViewOptions o = scene_options();
+    o.trail_first_frame = source_.animation_frame(source_.run_start(frame));  // not across a cut
+    Scene s = build_scene(scene_inputs(), o, source_.animation_frame(frame));
     s.grid_spacing = grid_spacing_;
     if (picked_.valid() && !options_.labels)
         for (Figure& f : s.figures)

@@ -15,6 +15,9 @@
 #include "render/renderer.hpp"
 #include "render/scene_builder.hpp"
 
+#include <imgui.h>
+
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -117,6 +120,10 @@ public:
     const render::Camera& camera() const { return camera_; }
     /// Times the texture was drawn (tests: a paused editor does not redraw).
     long draws() const { return draws_; }
+    /// The texture the viewport's image shows (ImGui's id for it).
+    ImTextureID texture_id() const {
+        return reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(target_.texture()));
+    }
     /// The next draw() draws again (the frames behind the positions changed: an edit).
     void invalidate() { drawn_.frame = -1; }
     ViewOptions& options() { return options_; }

@@ -49,7 +49,9 @@ JointReadout EditorApp::joint_readout() const {
         for (int n = 0; n < kHandNodes; ++n)
             if (angles_->node_name(n) == p.name) node = n;
         const int f = node >= 0 ? angles_->frame_of_source(source_->source_frame(frame)) : -1;
-        if (f >= 0) {
+        if (f >= 0 && !angles_->measured(f, {node, 0})) {
+            r.why_no_angles = "not measured: no arm data in this frame (empty in the CSV export)";
+        } else if (f >= 0) {
             r.has_angles = true;
             for (int a = 0; a < 3; ++a) r.angles_deg[static_cast<std::size_t>(a)] = angles_->value(f, {node, a});
         } else if (node < 0) {

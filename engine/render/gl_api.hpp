@@ -98,7 +98,8 @@ using GlProcLoader = void* (*)(const char* name);
     X(PFNGLGETATTRIBLOCATIONPROC, GetAttribLocation)                           \
     X(PFNGLGETSTRINGIPROC, GetStringi)                                         \
     X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                     \
-    X(PFNGLFINISHPROC, Finish)
+    X(PFNGLFINISHPROC, Finish)                                                 \
+    X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
 
 /// The function table. Members are named without the "gl" prefix:
 /// `gl.DrawArrays(...)` calls glDrawArrays of the context it was loaded for.

@@ -22,7 +22,7 @@ std::optional<Trail> trail_of(const Animation& anim, const ViewOptions& o, int f
                               const std::vector<Figure>& figures) {
     double t = anim.time_s(frame);
     Trail tr;
-    for (int f = anim.nearest_frame(t - o.trail_window_s); f <= frame; ++f) {
+    for (int f = std::max(o.trail_first_frame, anim.nearest_frame(t - o.trail_window_s)); f <= frame; ++f) {
         auto p = anim.joint_position(f, o.trail_joint);
         if (!p) continue;
         tr.points.push_back(*p);

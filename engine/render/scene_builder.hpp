@@ -44,6 +44,9 @@ struct ViewOptions {
 
     std::string trail_joint;      ///< full joint name (case-insensitive); empty: no trail
     double trail_window_s = 1.0;  ///< seconds of trail before the frame (>= 0)
+    /// The trail's earliest animation frame (the editor: the first frame of
+    /// the clip segment shown, so the trail does not cross a cut); 0: none.
+    int trail_first_frame = 0;
 
     bool labels = false;   ///< joint labels
     bool grid = true;      ///< floor grid

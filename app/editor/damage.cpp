@@ -1,0 +1,228 @@
+#include "editor/damage.hpp"
+
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace rosemotion::editor {
+
+namespace {
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    return h * 0xff51afd7ed558ccdull;
+}
+
+std::uint64_t bits(float f) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+std::uint64_t vertex_hash(std::uint64_t h, const ImDrawVert& v) {
+    h = mix(h, bits(v.pos.x) | bits(v.pos.y) << 32);
+    h = mix(h, bits(v.uv.x) | bits(v.uv.y) << 32);
+    return mix(h, v.col);
+}
+
+// The tiles a set of boxes covers, turned into disjoint rectangles: runs of
+// marked tiles per tile row, merged with the run of the row above when it
+// spans the same columns.
+std::vector<PixelRect> tile_rects(const std::vector<unsigned char>& mark, int cols, int rows, int tile, int width,
+                                  int height) {
+    std::vector<PixelRect> done, open;
+    for (int r = 0; r < rows; ++r) {
+        std::vector<PixelRect> next;
+        for (int c = 0; c < cols;) {
+            if (!mark[static_cast<std::size_t>(r * cols + c)]) {
+                ++c;
+                continue;
+            }
+            int e = c;
+            while (e < cols && mark[static_cast<std::size_t>(r * cols + e)]) ++e;
+            PixelRect run{c * tile, r * tile, std::min(width, e * tile), std::min(height, (r + 1) * tile)};
+            auto it = std::find_if(open.begin(), open.end(),
+                                   [&](const PixelRect& o) { return o.x0 == run.x0 && o.x1 == run.x1; });
+            if (it != open.end()) {
+                run.y0 = it->y0;
+                open.erase(it);
+            }
+            next.push_back(run);
+            c = e;
+        }
+        done.insert(done.end(), open.begin(), open.end());
+        open = std::move(next);
+    }
+    done.insert(done.end(), open.begin(), open.end());
+    return done;
+}
+
+}  // namespace
+
+std::vector<PixelRect> DamageTracker::update(const ImDrawData& data, int width, int height,
+                                             const TextureChanged& texture_changed, bool full) {
+    // This frame's triangles per list.
+    std::vector<List> now(static_cast<std::size_t>(data.CmdListsCount));
+    std::vector<std::pair<std::size_t, std::size_t>> tex_damage;  // (list, triangle) of changed textures
+    for (int l = 0; l < data.CmdListsCount; ++l) {
+        const ImDrawList& dl = *data.CmdLists[l];
+        List& out = now[static_cast<std::size_t>(l)];
+        out.owner = dl._OwnerName;
+        out.tris.reserve(static_cast<std::size_t>(dl.IdxBuffer.Size / 3));
+        for (const ImDrawCmd& cmd : dl.CmdBuffer) {
+            if (cmd.UserCallback) full = true;  // not drawn by vertices: no way to tell
+            const ImVec4 c = cmd.ClipRect;
+            std::uint64_t base =
+                mix(mix(mix(1, reinterpret_cast<std::uintptr_t>(cmd.TextureId)), bits(c.x) | bits(c.y) << 32),
+                    bits(c.z) | bits(c.w) << 32);
+            const bool changed = cmd.TextureId && texture_changed && texture_changed(cmd.TextureId);
+            for (unsigned i = 0; i + 2 < cmd.ElemCount; i += 3) {
+                std::uint64_t h = base;
+                float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+                for (unsigned k = 0; k < 3; ++k) {
+                    const ImDrawVert& v = dl.VtxBuffer[static_cast<int>(
+                        cmd.VtxOffset + dl.IdxBuffer[static_cast<int>(cmd.IdxOffset + i + k)])];
+                    h = vertex_hash(h, v);
+                    x0 = std::min(x0, v.pos.x), y0 = std::min(y0, v.pos.y);
+                    x1 = std::max(x1, v.pos.x), y1 = std::max(y1, v.pos.y);
+                }
+                out.tris.push_back({h, std::max(x0, c.x), std::max(y0, c.y), std::min(x1, c.z), std::min(y1, c.w)});
+                if (changed) tex_damage.push_back({static_cast<std::size_t>(l), out.tris.size() - 1});
+            }
+        }
+    }
+    if (now.size() != last_.size()) full = true;
+    for (std::size_t l = 0; !full && l < now.size(); ++l)
+        if (now[l].owner != last_[l].owner &&
+            (!now[l].owner || !last_[l].owner || std::strcmp(now[l].owner, last_[l].owner) != 0))
+            full = true;
+    std::swap(last_, now);  // now: the last frame's
+    if (full) return {{0, 0, width, height}};
+
+    constexpr int kTile = 16;
+    const int cols = (width + kTile - 1) / kTile, rows = (height + kTile - 1) / kTile;
+    std::vector<unsigned char> mark(static_cast<std::size_t>(cols * rows), 0);
+    bool any = false;
+    auto damage = [&](const Tri& t) {
+        // One pixel of margin: ImGui's anti-aliased fringes reach half a pixel out.
+        const int c0 = std::max(0, static_cast<int>(std::floor(t.x0 - 1)) / kTile);
+        const int r0 = std::max(0, static_cast<int>(std::floor(t.y0 - 1)) / kTile);
+        const int c1 = std::min(cols - 1, static_cast<int>(std::ceil(t.x1 + 1)) / kTile);
+        const int r1 = std::min(rows - 1, static_cast<int>(std::ceil(t.y1 + 1)) / kTile);
+        if (t.x1 <= t.x0 || t.y1 <= t.y0 || c0 > c1 || r0 > r1) return;  // clipped away
+        any = true;
+        for (int r = r0; r <= r1; ++r) std::fill(mark.begin() + r * cols + c0, mark.begin() + r * cols + c1 + 1, 1);
+    };
+    for (std::size_t l = 0; l < last_.size(); ++l) {
+        const std::vector<Tri>& a = now[l].tris;  // last frame
+        const std::vector<Tri>& b = last_[l].tris;
+        std::size_t p = 0, s = 0;
+        while (p < a.size() && p < b.size() && a[p].hash == b[p].hash) ++p;
+        while (s + p < a.size() && s + p < b.size() && a[a.size() - 1 - s].hash == b[b.size() - 1 - s].hash) ++s;
+        for (std::size_t i = p; i + s < a.size(); ++i) damage(a[i]);
+        for (std::size_t i = p; i + s < b.size(); ++i) damage(b[i]);
+    }
+    for (auto [l, i] : tex_damage) damage(last_[l].tris[i]);
+    if (!any) return {};
+    // Many small rectangles cost a draw call each per command: coarser
+    // tiles until a few remain.
+    for (int scale = 1;; scale *= 2) {
+        const int tile = kTile * scale, tc = (width + tile - 1) / tile, tr = (height + tile - 1) / tile;
+        std::vector<unsigned char> m(static_cast<std::size_t>(tc * tr), 0);
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c)
+                if (mark[static_cast<std::size_t>(r * cols + c)])
+                    m[static_cast<std::size_t>(r / scale * tc + c / scale)] = 1;
+        std::vector<PixelRect> rects = tile_rects(m, tc, tr, tile, width, height);
+        if (rects.size() <= 12 || tile >= std::max(width, height)) return rects;
+    }
+}
+
+// ---- PartialRenderer ---------------------------------------------------------------------
+
+PartialRenderer::~PartialRenderer() {
+    if (fbo_) gl_.DeleteFramebuffers(1, &fbo_);
+    if (color_) gl_.DeleteTextures(1, &color_);
+}
+
+void PartialRenderer::resize(int width, int height) {
+    if (fbo_) gl_.DeleteFramebuffers(1, &fbo_);
+    if (color_) gl_.DeleteTextures(1, &color_);
+    fbo_ = color_ = 0;
+    gl_.GenTextures(1, &color_);
+    gl_.BindTexture(GL_TEXTURE_2D, color_);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl_.GenFramebuffers(1, &fbo_);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
+    if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("the editor's " + std::to_string(width) + "x" + std::to_string(height) +
+                                 " window canvas is incomplete");
+    width_ = width;
+    height_ = height;
+}
+
+// Each rectangle is cleared, then the draw data is drawn once with every
+// command's clip rectangle cut to each rectangle it meets (the rectangles
+// are disjoint, so no pixel is blended twice). The lists' command buffers
+// are swapped for the cut ones while the backend draws, then swapped back.
+void PartialRenderer::draw_clipped(ImDrawData& data, const std::vector<PixelRect>& rects) {
+    gl_.Enable(GL_SCISSOR_TEST);
+    gl_.ClearColor(0, 0, 0, 1);
+    for (const PixelRect& r : rects) {
+        gl_.Scissor(r.x0, height_ - r.y1, r.x1 - r.x0, r.y1 - r.y0);
+        gl_.Clear(GL_COLOR_BUFFER_BIT);
+    }
+    gl_.Disable(GL_SCISSOR_TEST);
+    std::vector<ImVector<ImDrawCmd>> cut(static_cast<std::size_t>(data.CmdListsCount));
+    const ImVec2 off = data.DisplayPos;
+    for (int l = 0; l < data.CmdListsCount; ++l) {
+        ImDrawList& dl = *data.CmdLists[l];
+        ImVector<ImDrawCmd>& out = cut[static_cast<std::size_t>(l)];
+        for (const ImDrawCmd& cmd : dl.CmdBuffer)
+            for (const PixelRect& r : rects) {
+                ImDrawCmd c = cmd;
+                c.ClipRect.x = std::max(c.ClipRect.x, static_cast<float>(r.x0) + off.x);
+                c.ClipRect.y = std::max(c.ClipRect.y, static_cast<float>(r.y0) + off.y);
+                c.ClipRect.z = std::min(c.ClipRect.z, static_cast<float>(r.x1) + off.x);
+                c.ClipRect.w = std::min(c.ClipRect.w, static_cast<float>(r.y1) + off.y);
+                if (c.ClipRect.z > c.ClipRect.x && c.ClipRect.w > c.ClipRect.y) out.push_back(c);
+            }
+        dl.CmdBuffer.swap(out);
+    }
+    ImGui_ImplOpenGL3_RenderDrawData(&data);
+    for (int l = 0; l < data.CmdListsCount; ++l) data.CmdLists[l]->CmdBuffer.swap(cut[static_cast<std::size_t>(l)]);
+}
+
+void PartialRenderer::render(int width, int height, const DamageTracker::TextureChanged& texture_changed, bool full) {
+    ImDrawData* data = ImGui::GetDrawData();
+    GLint prev_tex = 0;
+    gl_.GetIntegerv(GL_TEXTURE_BINDING_2D, &prev_tex);
+    if (width != width_ || height != height_ || (!direct_ && !fbo_)) {
+        if (!direct_) resize(width, height);
+        width_ = width;
+        height_ = height;
+        full = true;
+    }
+    gl_.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(prev_tex));
+    const std::vector<PixelRect> rects = tracker_.update(*data, width, height, texture_changed, full);
+    damage_px_ = 0;
+    for (const PixelRect& r : rects) damage_px_ += r.area();
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);  // 0 when direct
+    gl_.Viewport(0, 0, width, height);
+    if (!rects.empty()) draw_clipped(*data, rects);
+    if (direct_) return;
+    // The whole canvas to the window (its picture is whole in every frame).
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    gl_.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+}  // namespace rosemotion::editor
