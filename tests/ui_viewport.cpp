@@ -216,10 +216,34 @@ TEST_CASE("ui export: a frame series and a contact sheet of the in/out range, ca
     const render::Image first = render::read_png(files.front());
     CHECK(first.width == 320);
     CHECK(first.height == 180);
-    // Each picture is the viewport's drawing of that frame.
-    const render::Image want = app->viewport().snapshot(10, 320, 180);
-    CHECK(render::compare_images(want, first, 0).differing == 0);
     CHECK(testutil::list_dir(dir).size() == 1);  // only the series folder
+    // The same pictures as `rosemotion render --frames` of that range with
+    // the viewport's camera angles: the same names, images within the
+    // render tier's tolerance (render_support.hpp).
+    {
+        const render::Camera& cam = app->viewport().camera();
+        char camera[96];
+        std::snprintf(camera, sizeof camera, "%.17g,%.17g", cam.azimuth_deg, cam.elevation_deg);
+        const std::string cli_dir = dir + "/../ui-viewport-series-cli";
+        fs::remove_all(cli_dir);
+        auto r = testutil::run({testutil::exe(), "render", kPinch, "--frames", "11:50:5", "--size", "320x180",
+                                "--camera", camera, "--out", cli_dir, "--quiet"});
+        REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+        const auto cli_files = testutil::list_dir(cli_dir, ".png");
+        REQUIRE(cli_files.size() == files.size());
+        for (std::size_t i = 0; i < files.size(); ++i) {
+            CHECK(fs::path(cli_files[i]).filename() == fs::path(files[i]).filename());
+            const render::ImageDiff d = render::compare_images(
+                render::read_png(cli_files[i]), render::read_png(files[i]), rendertest::kChannelThreshold);
+            INFO(files[i] << ": " << d.differing << " pixels differ, mean " << d.mean_abs_diff);
+            REQUIRE(d.same_size);
+            CHECK(d.differing_fraction() <= rendertest::kMaxDifferingFraction);
+            CHECK(d.mean_abs_diff <= rendertest::kMaxMeanAbsDiff);
+        }
+        // Not trivially equal: the frames differ from each other (the hand moves).
+        CHECK(render::compare_images(render::read_png(files.front()), render::read_png(files.back()), 24).differing >
+              200);
+    }
 
     // A folder that is not empty is refused; cancel removes what was drawn.
     CHECK_FALSE(ex.start(app->angles_shared(), q, {}, app->picture_fns()));

@@ -258,7 +258,16 @@ bool ExportPanel::start_series(const ExportRequest& q, const PictureFns& picture
     fs::remove_all(s->tmp, ec);
     fs::create_directory(s->tmp, ec);
     if (ec) return fail(q.out + ": cannot create " + s->tmp + ": " + ec.message());
-    s->pictures = pictures;
+    try {
+        if (pictures.series) {
+            s->draw = pictures.series(s->positions, w, h);
+        } else {
+            s->draw = [frame = pictures.frame, w, h](int p) { return frame(p, w, h); };
+        }
+    } catch (const std::exception& e) {
+        fs::remove_all(s->tmp, ec);
+        return fail(q.out + ": " + e.what());
+    }
     s->writer = std::make_unique<render::PngWriterThread>(2);
     series_ = std::move(s);
     running_ = true;
@@ -279,7 +288,7 @@ void ExportPanel::step(double budget_ms) {
             const int p = s.positions[s.next++];
             char name[32];
             std::snprintf(name, sizeof name, "frame_%06d.png", p + 1);
-            s.writer->push(s.tmp + "/" + name, s.pictures.frame(p, s.width, s.height));
+            s.writer->push(s.tmp + "/" + name, s.draw(p));
             progress_ = static_cast<float>(s.next) / static_cast<float>(s.positions.size());
             if (std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() >= budget_ms)
                 break;

@@ -35,6 +35,12 @@ using SnapshotFn = std::function<render::Image(int width, int height)>;
 struct PictureFns {
     /// One clip position at width x height pixels.
     std::function<render::Image(int position, int width, int height)> frame;
+    /// A frame series of these positions at width x height pixels: returns
+    /// what draws each of them, as `rosemotion render --frames` draws the
+    /// same frames (its style, the viewport's camera angles, framed once
+    /// over all of them). Empty: the series uses `frame`.
+    std::function<std::function<render::Image(int position)>(const std::vector<int>& positions, int width, int height)>
+        series;
     /// A contact sheet of these positions in `columns` columns of cells of
     /// cell_width x cell_height (render::draw_contact_sheet).
     std::function<render::Image(const std::vector<int>& positions, int columns, int cell_width, int cell_height)> sheet;
@@ -117,7 +123,7 @@ private:
         std::size_t next = 0;
         int width = 0, height = 0;
         std::string out, tmp;
-        PictureFns pictures;
+        std::function<render::Image(int position)> draw;
         std::unique_ptr<render::PngWriterThread> writer;
     };
     std::unique_ptr<Series> series_;

@@ -183,6 +183,35 @@ std::vector<int> EditorApp::range_positions() const {
 PictureFns EditorApp::picture_fns() {
     PictureFns f;
     f.frame = [this](int position, int w, int h) { return viewport_->snapshot(position, w, h); };
+    f.series = [this](const std::vector<int>& positions, int w, int h) -> std::function<render::Image(int)> {
+        const render::SceneInputs in = viewport_->scene_inputs();
+        render::ViewOptions o = viewport_->scene_options();
+        const render::Camera& cam = viewport_->camera();
+        o.orbit = render::ViewOptions::Orbit{cam.azimuth_deg, cam.elevation_deg};
+        o.orthographic = cam.orthographic;
+        std::vector<int> frames;
+        for (int p : positions) frames.push_back(source_->animation_frame(p));
+        const render::Framing framing =
+            render::frame_view(in, o, render::view_camera(o), frames, static_cast<double>(w) / h);
+        return [this, in, o, framing, w, h](int p) {
+            render::ViewOptions op = o;
+            op.trail_first_frame = source_->animation_frame(source_->run_start(p));  // not across a cut
+            const render::GlApi& gl = renderer_->gl();
+            GLint draw_fb = 0, read_fb = 0;
+            gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fb);
+            gl.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fb);
+            render::Image img;
+            {
+                render::OffscreenTarget t(gl, w, h);
+                t.bind();
+                render::draw_view(*renderer_, in, op, framing, source_->animation_frame(p), t.viewport());
+                t.read(img);
+            }
+            gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fb));
+            gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fb));
+            return img;
+        };
+    };
     f.sheet = [this](const std::vector<int>& positions, int columns, int cw, int ch) {
         const render::SceneInputs in = viewport_->scene_inputs();
         render::ViewOptions o = viewport_->scene_options();
