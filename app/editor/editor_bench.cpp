@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -35,6 +36,14 @@ struct BenchArgs {
 
 double now_ms() {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU time of the calling thread, ms (the figures' wall time also holds
+// what other processes take from a shared machine).
+double thread_cpu_ms() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -156,23 +165,27 @@ int run_bench_editor(const BenchArgs& a) {
                     status_mb("VmHWM"));
         print_times("scrub the long take, per UI frame", time_scrub(*app, 240), 16.7);
         // Cut and undo, each with the next drawn frame.
-        std::vector<double> cut, undo;
+        std::vector<double> cut, undo, cut_cpu, undo_cpu;
         const int n = app->source().frames();
         for (int k = 0; k < 5; ++k) {
             const int in = n / 7 * (k + 1), out = in + n / 50;
             app->edit([&](EditSession& e) { e.set_in_out(in, out); });
             app->frame();
-            double t0 = now_ms();
+            double t0 = now_ms(), c0 = thread_cpu_ms();
             app->edit([&](EditSession& e) { e.cut(in, out); });
             app->frame();
             cut.push_back(now_ms() - t0);
-            t0 = now_ms();
+            cut_cpu.push_back(thread_cpu_ms() - c0);
+            t0 = now_ms(), c0 = thread_cpu_ms();
             app->edit([](EditSession& e) { e.undo(); });
             app->frame();
             undo.push_back(now_ms() - t0);
+            undo_cpu.push_back(thread_cpu_ms() - c0);
         }
         print_times("cut on the long take + next frame", cut, 33);
+        print_times("  (its CPU time on the UI thread)", cut_cpu, 33);
         print_times("undo of it + next frame", undo, 33);
+        print_times("  (its CPU time on the UI thread)", undo_cpu, 33);
         std::printf("%-44s %7.0f MB  (peak %.0f MB)\n", "RSS after the edits", status_mb("VmRSS"), status_mb("VmHWM"));
     }
     return 0;

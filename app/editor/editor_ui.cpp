@@ -452,7 +452,9 @@ void draw_ruler(ImDrawList* dl, const TimelineGeometry& g, float font, float rul
             char label[32];
             const int decimals = major >= 1 ? 0 : major >= 0.1 ? 1 : major >= 0.01 ? 2 : 3;
             std::snprintf(label, sizeof label, "%.*f s", decimals, t);
-            dl->AddText(ImVec2(x + 4, g.y0 + 3), palette::kTextDim, label);
+            // A label that would run past the strip's end is left out (not cut off).
+            if (x + 4 + ImGui::CalcTextSize(label).x <= g.x1)
+                dl->AddText(ImVec2(x + 4, g.y0 + 3), palette::kTextDim, label);
         }
     }
     dl->AddLine(ImVec2(g.x0, g.y0 + ruler_h), ImVec2(g.x1, g.y0 + ruler_h), palette::kBorder);
