@@ -2,6 +2,9 @@
 
 #include "util/error.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +65,11 @@ void AngleModel::solve_in_background(std::vector<int> source_frames, SourceTimeF
     Job* j = job.get();
     // The thread reads only the (immutable) cache and copies of the options.
     j->thread = std::thread([j, cache = cache_, options = options_] {
+        // Below the UI thread (and the software rasteriser's threads): on a
+        // machine with few cores a long solve must not delay the frames
+        // drawn meanwhile. Linux nice values are per thread; the solver's
+        // own helper thread inherits it.
+        (void)::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
         try {
             j->result = rosemotion::solve(*cache, j->frames, options);
         } catch (const InputError& e) {
