@@ -297,6 +297,7 @@ private:
     LayoutRects layout_;
     render::Image capture_;
     int frame_index_ = 0;
+    long shown_draws_ = -1;  // the viewport's draws() when the window was last drawn
     bool quit_ = false, help_open_ = false, scrubbing_ = false, capture_on_quit_ = false;
     double view_t0_ = 0, view_t1_ = -1;  // the timeline's visible time range; t1 < 0: the whole take
     double fps_smoothed_ = 0;
@@ -309,7 +310,9 @@ private:
     std::shared_ptr<AngleModel> angles_;  // curves_panel.hpp, export_panel.hpp
     std::unique_ptr<CurvesPanel> curves_;
     std::unique_ptr<ExportPanel> export_;
-    bool curves_shown_ = false;  // View > Joint-angle curves
+    // View > Joint-angle curves: shown when a file with angles opens, until
+    // the user toggles them (C, the menu); then their choice stays.
+    bool curves_shown_ = false, curves_chosen_ = false;
     std::unique_ptr<CapturePanel> live_capture_;
     std::unique_ptr<AnyBodyPanel> anybody_panel_;
     int side_mode_ = 0;

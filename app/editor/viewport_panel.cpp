@@ -49,7 +49,9 @@ JointReadout EditorApp::joint_readout() const {
         for (int n = 0; n < kHandNodes; ++n)
             if (angles_->node_name(n) == p.name) node = n;
         const int f = node >= 0 ? angles_->frame_of_source(source_->source_frame(frame)) : -1;
-        if (f >= 0) {
+        if (f >= 0 && !angles_->measured(f, {node, 0})) {
+            r.why_no_angles = "not measured: no arm data in this frame (empty in the CSV export)";
+        } else if (f >= 0) {
             r.has_angles = true;
             for (int a = 0; a < 3; ++a) r.angles_deg[static_cast<std::size_t>(a)] = angles_->value(f, {node, a});
         } else if (node < 0) {
@@ -181,6 +183,35 @@ std::vector<int> EditorApp::range_positions() const {
 PictureFns EditorApp::picture_fns() {
     PictureFns f;
     f.frame = [this](int position, int w, int h) { return viewport_->snapshot(position, w, h); };
+    f.series = [this](const std::vector<int>& positions, int w, int h) -> std::function<render::Image(int)> {
+        const render::SceneInputs in = viewport_->scene_inputs();
+        render::ViewOptions o = viewport_->scene_options();
+        const render::Camera& cam = viewport_->camera();
+        o.orbit = render::ViewOptions::Orbit{cam.azimuth_deg, cam.elevation_deg};
+        o.orthographic = cam.orthographic;
+        std::vector<int> frames;
+        for (int p : positions) frames.push_back(source_->animation_frame(p));
+        const render::Framing framing =
+            render::frame_view(in, o, render::view_camera(o), frames, static_cast<double>(w) / h);
+        return [this, in, o, framing, w, h](int p) {
+            render::ViewOptions op = o;
+            op.trail_first_frame = source_->animation_frame(source_->run_start(p));  // not across a cut
+            const render::GlApi& gl = renderer_->gl();
+            GLint draw_fb = 0, read_fb = 0;
+            gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fb);
+            gl.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fb);
+            render::Image img;
+            {
+                render::OffscreenTarget t(gl, w, h);
+                t.bind();
+                render::draw_view(*renderer_, in, op, framing, source_->animation_frame(p), t.viewport());
+                t.read(img);
+            }
+            gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fb));
+            gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fb));
+            return img;
+        };
+    };
     f.sheet = [this](const std::vector<int>& positions, int columns, int cw, int ch) {
         const render::SceneInputs in = viewport_->scene_inputs();
         render::ViewOptions o = viewport_->scene_options();
