@@ -274,6 +274,53 @@ TEST_CASE("ui export: BVH, CSV and AnyBody from the panel equal rosemotion conve
     CHECK(!fs::exists(q.out));
 }
 
+TEST_CASE("ui export: the report and the comparison are the command line's, written in the background") {
+    const std::string dir = testutil::scratch_dir("ui_export_report");
+    auto app = curves_editor();
+    run_frames(*app, 2);
+    ExportPanel& ex = app->export_panel();
+    auto run_export_of = [&](ExportRequest q) {
+        q.cli = testutil::exe();
+        q.source_frames = app->range_frames();
+        REQUIRE(ex.start(app->angles_shared(), q));
+        while (ex.running()) REQUIRE(app->frame());  // the UI keeps drawing while the child runs
+        ex.wait();
+    };
+    // Report of the in/out range: the bytes `rosemotion report` writes for it.
+    ExportRequest q;
+    q.format = ExportFormat::Report;
+    q.out = dir + "/editor-report.html";
+    run_export_of(q);
+    INFO(ex.error());
+    REQUIRE(ex.error().empty());
+    const auto frames = app->range_frames();
+    const std::string range = std::to_string(frames.front() + 1) + ":" + std::to_string(frames.back() + 1);
+    auto r = testutil::run({testutil::exe(), "report", kPinch, "--out", dir + "/cli-report.html", "--quiet", "--hand",
+                            "right", "--range", range});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    CHECK(bytes(q.out).find("data:image/png;base64,") != std::string::npos);
+    CHECK(bytes(q.out) == bytes(dir + "/cli-report.html"));
+    // Comparison of the take with itself: the command line's figures.
+    q.format = ExportFormat::Compare;
+    q.out = dir + "/editor-compare";
+    q.compare_ref = kPinch;
+    run_export_of(q);
+    REQUIRE(ex.error().empty());
+    r = testutil::run({testutil::exe(), "compare", kPinch, kPinch, "--joint", "RightHandIndex3", "--out",
+                       dir + "/cli-compare", "--quiet"});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    CHECK(bytes(q.out + "/compare.json") == bytes(dir + "/cli-compare/compare.json"));
+    // A failing command's own error line is shown; nothing is written.
+    q.out = dir + "/editor-compare-bad";
+    q.compare_ref = dir + "/missing.csv";
+    run_export_of(q);
+    CHECK(ex.error().find("missing.csv") != std::string::npos);
+    CHECK(!fs::exists(q.out));
+    q.compare_ref.clear();
+    run_export_of(q);
+    CHECK(ex.error().find("no reference") != std::string::npos);
+}
+
 TEST_CASE("ui export: a PNG snapshot of the viewport at a chosen size") {
     const std::string dir = testutil::scratch_dir("ui_curves_png");
     auto app = curves_editor();

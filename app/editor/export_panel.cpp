@@ -10,6 +10,7 @@
 #include "solve/angles.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
+#include "util/process.hpp"
 
 #include <imgui.h>
 
@@ -80,6 +81,62 @@ void write_take_range(const AngleModel& model, const ExportRequest& q, const std
     }
 }
 
+// The `rosemotion` executable for Report and Compare (ExportRequest::cli).
+std::string rosemotion_cli(const ExportRequest& q) {
+    namespace fs = std::filesystem;
+    if (!q.cli.empty()) return q.cli;
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec && self.filename() == "rosemotion") return self.string();
+    if (!ec && fs::exists(self.parent_path() / "rosemotion")) return (self.parent_path() / "rosemotion").string();
+    return "rosemotion";
+}
+
+// Report and Compare: the command line's own command as a child process, so
+// its headless GL context and its memory are its own; Cancel stops it (its
+// output is written atomically, so nothing is left). A failure is thrown with
+// the command's own error line.
+void run_tool_export(const AngleModel& model, const ExportRequest& q, const std::atomic<bool>& cancel,
+                     std::atomic<float>& progress) {
+    std::vector<std::string> argv = {rosemotion_cli(q)};
+    if (q.format == ExportFormat::Report) {
+        argv.insert(argv.end(), {"report", model.path(), "--out", q.out, "--quiet", "--hand",
+                                 q.options.hand == HandType::Left ? "left" : "right"});
+        if (!q.source_frames.empty()) {
+            const int a = q.source_frames.front(), b = q.source_frames.back();
+            if (b - a + 1 != static_cast<int>(q.source_frames.size()))
+                throw std::runtime_error(q.out +
+                                         ": the report covers a contiguous part of the source; the in/out range "
+                                         "spans a cut (set in/out inside one segment, or save the edit and run "
+                                         "rosemotion report on it)");
+            argv.insert(argv.end(), {"--range", std::to_string(a + 1) + ":" + std::to_string(b + 1)});
+        }
+        if (!q.compare_ref.empty()) argv.insert(argv.end(), {"--compare", q.compare_ref, "--joint", q.compare_joint});
+    } else {
+        if (q.compare_ref.empty()) throw std::runtime_error("no reference to compare with (Reference field)");
+        argv.insert(argv.end(),
+                    {"compare", model.path(), q.compare_ref, "--joint", q.compare_joint, "--out", q.out, "--quiet"});
+    }
+    ProcessOptions po;
+    po.argv = argv;
+    po.merge_stderr = true;
+    Process p;
+    if (!p.start(po)) throw std::runtime_error(argv[0] + ": " + p.result().start_error);
+    for (double t = 0; !p.wait_for(0.1); t += 0.1) {
+        if (cancel) p.cancel();
+        progress = 0.05f + 0.9f * static_cast<float>(1.0 - 1.0 / (1.0 + t / 4.0));  // no end known: approach 95 %
+    }
+    const ProcessResult r = p.result();
+    if (r.cancelled) return;
+    if (r.exit_code != 0) {
+        std::string last;
+        for (const OutputLine& l : p.take_lines())
+            if (!l.text.empty()) last = l.text;
+        throw std::runtime_error(last.empty() ? argv[1] + " failed (exit " + std::to_string(r.exit_code) + ")" : last);
+    }
+    progress = 1.0f;
+}
+
 }  // namespace
 
 void run_export(const AngleModel& model, const ExportRequest& q, const std::atomic<bool>& cancel,
@@ -100,6 +157,10 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
         if (q.source_frames.empty()) throw std::runtime_error("no frames to write to " + q.out);
         write_take_range(model, q, cancel, progress);
         progress = 1.0f;
+        return;
+    }
+    if (q.format == ExportFormat::Report || q.format == ExportFormat::Compare) {
+        run_tool_export(model, q, cancel, progress);
         return;
     }
     if (q.format == ExportFormat::AnyBody) {
@@ -154,6 +215,8 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
         case ExportFormat::Take:
         case ExportFormat::Series:
         case ExportFormat::Sheet:
+        case ExportFormat::Report:
+        case ExportFormat::Compare:
             break;  // handled above or in start()
     }
     progress = 1.0f;
@@ -355,7 +418,8 @@ void ExportPanel::set_default_base(const std::string& base) {
 
 void ExportPanel::auto_path() {
     if (!path_auto_ || base_.empty()) return;
-    static const char* suffix[] = {".bvh", ".csv", ".glb", "-anybody", ".png", "-clip.take", "-frames", "-sheet.png"};
+    static const char* suffix[] = {".bvh",       ".csv",    ".glb",       "-anybody",     ".png",
+                                   "-clip.take", "-frames", "-sheet.png", "-report.html", "-compare"};
     std::snprintf(path_buf_, sizeof path_buf_, "%s%s", base_.c_str(), suffix[static_cast<int>(form.format)]);
 }
 
@@ -380,10 +444,12 @@ void ExportPanel::draw(const std::shared_ptr<const AngleModel>& model, const std
                              "PNG snapshot of the viewport",
                              "New take (.take, the raw frames)",
                              "Frame series (PNG per frame)",
-                             "Contact sheet (one PNG)"};
+                             "Contact sheet (one PNG)",
+                             "Report (one HTML page)",
+                             "Comparison with a reference"};
     int fmt = static_cast<int>(form.format);
     ImGui::PushItemWidth(-ImGui::GetFontSize() * 7);
-    if (ImGui::Combo("Format", &fmt, formats, 8)) {
+    if (ImGui::Combo("Format", &fmt, formats, IM_ARRAYSIZE(formats))) {
         form.format = static_cast<ExportFormat>(fmt);
         auto_path();
     }
@@ -415,6 +481,17 @@ void ExportPanel::draw(const std::shared_ptr<const AngleModel>& model, const std
         form.sheet_rows = std::clamp(form.sheet_rows, 1, 20);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Cells spread evenly over the in/out range");
     }
+    const bool tool = form.format == ExportFormat::Report || form.format == ExportFormat::Compare;
+    if (tool) {
+        if (ImGui::InputText(form.format == ExportFormat::Compare ? "Reference" : "Compare with", ref_buf_,
+                             sizeof ref_buf_))
+            form.compare_ref = ref_buf_;
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Tracker table, time,angle CSV, take, recording or BVH of the same movement%s",
+                              form.format == ExportFormat::Report ? " (optional)" : "");
+        ImGui::TextDisabled("Runs rosemotion %s in the background",
+                            form.format == ExportFormat::Report ? "report" : "compare");
+    }
     if (!picture && form.format != ExportFormat::Take) {
         const char* refs[] = {"First frame", "AnyBody horizontal", "AnyBody vertical"};
         int ref = static_cast<int>(form.options.reference);
@@ -432,7 +509,8 @@ void ExportPanel::draw(const std::shared_ptr<const AngleModel>& model, const std
             if (ImGui::IsItemHovered()) ImGui::SetTooltip("BVH channel layout (docs/bvh.md)");
         }
     }
-    const bool folder = form.format == ExportFormat::AnyBody || form.format == ExportFormat::Series;
+    const bool folder = form.format == ExportFormat::AnyBody || form.format == ExportFormat::Series ||
+                        form.format == ExportFormat::Compare;
     if (ImGui::InputText(folder ? "Folder" : "File", path_buf_, sizeof path_buf_)) path_auto_ = false;
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip(folder ? "Written as a whole when complete"

@@ -24,7 +24,9 @@
 
 namespace rosemotion::editor {
 
-enum class ExportFormat { Bvh, Csv, Gltf, AnyBody, Png, Take, Series, Sheet };
+/// Report and Compare run `rosemotion report` / `rosemotion compare` as a
+/// child process (their own headless GL context, cancel by signal).
+enum class ExportFormat { Bvh, Csv, Gltf, AnyBody, Png, Take, Series, Sheet, Report, Compare };
 
 /// Draws the viewport's current frame at width x height (main thread, GL).
 using SnapshotFn = std::function<render::Image(int width, int height)>;
@@ -64,6 +66,11 @@ struct ExportRequest {
     std::vector<int> positions;                  ///< Series, Sheet: the clip positions of the in/out range
     int series_step = 1;                         ///< Series: every Nth frame
     int sheet_columns = 4, sheet_rows = 3;       ///< Sheet: cells (spread evenly over the range)
+    std::string compare_ref;  ///< Compare (and optionally Report): the reference measurement (docs/report.md)
+    std::string compare_joint = "RightHandIndex3";
+    /// Report, Compare: the `rosemotion` executable to run; empty: this
+    /// program when it is rosemotion, else `rosemotion` beside it or in PATH.
+    std::string cli;
 };
 
 /// Runs one request synchronously (the worker calls it). `cancel` is looked
@@ -133,6 +140,7 @@ private:
     mutable std::mutex mutex_;
     std::string status_, error_;
     char path_buf_[1024] = "";
+    char ref_buf_[1024] = "";
     std::string base_;
     bool path_auto_ = true;
 };
