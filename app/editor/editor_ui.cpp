@@ -149,10 +149,13 @@ void EditorApp::draw_ui(double dt_s) {
     const float transport_h = std::round(ImGui::GetFrameHeight() * 1.35f + 2 * 8);
     const float side_w = std::round(std::clamp(W * 0.25f, 300.0f, 440.0f));
     float top_h = std::max(1.0f, H - menu_h - transport_h - timeline_h - status_h);
-    const float curves_h = curves_shown_ ? std::round(top_h * 0.45f) : 0;  // the curves under the viewport
-    top_h -= curves_h;
-    const float results_h = results_height(top_h + curves_h);  // AnyBody results under them (live_hooks.cpp)
-    top_h -= results_h;
+    // Under the viewport: the curves, then the AnyBody results (live_hooks.cpp).
+    // With both, each gets less, so the viewport keeps nearly half the height.
+    const float stack_h = top_h;
+    const bool results = results_height(stack_h) > 0;
+    const float curves_h = curves_shown_ ? std::round(stack_h * (results ? 0.30f : 0.45f)) : 0;
+    const float results_h = results ? (curves_shown_ ? std::round(stack_h * 0.25f) : results_height(stack_h)) : 0;
+    top_h = stack_h - curves_h - results_h;
     // The side panel runs the full height on the right (at 1280x720 its
     // sections and the history fit); viewport, curves, transport and timeline
     // share the width left of it, so the curves and the timeline keep one x axis.
