@@ -15,12 +15,6 @@ namespace rosemotion::editor {
 
 namespace {
 
-void heading(const char* title) {
-    ImGui::Dummy(ImVec2(0, 2));
-    ImGui::TextDisabled("%s", title);
-    ImGui::Separator();
-}
-
 void field(const char* label, const char* id, char* buf, std::size_t n, std::string& value, const char* tip) {
     if (std::string(buf) != value && !ImGui::IsAnyItemActive()) std::snprintf(buf, n, "%s", value.c_str());
     ImGui::TextDisabled("%s", label);
@@ -41,7 +35,7 @@ std::string shape_text(const std::vector<std::size_t>& shape) {
 }  // namespace
 
 void AnyBodyPanel::draw(const std::function<AnyBodyClip()>& clip) {
-    heading("MODEL");
+    section_heading("MODEL");
     field("Main file", "##abmain", main_buf_, sizeof main_buf_, form.main, "the model's main .any file");
     field("AnyBodyCon", "##abcon", con_buf_, sizeof con_buf_, form.con,
           "empty: $ROSEMOTION_ANYBODYCON, PATH, Wine prefixes (as the command line)");
@@ -56,7 +50,7 @@ void AnyBodyPanel::draw(const std::function<AnyBodyClip()>& clip) {
     ImGui::SetNextItemWidth(-1);
     if (ImGui::Combo("##abref", &ref, refs, 3)) form.reference = static_cast<ReferenceMode>(ref);
 
-    heading("RUN");
+    section_heading("RUN");
     if (running()) {
         if (ImGui::Button("Cancel", ImVec2(-1, 0))) cancel();
     } else if (ImGui::Button("Run the in/out range", ImVec2(-1, 0))) {
@@ -84,7 +78,7 @@ void AnyBodyPanel::draw(const std::function<AnyBodyClip()>& clip) {
     if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY() - 4) ImGui::SetScrollHereY(1.0f);
     ImGui::EndChild();
 
-    heading("RESULTS");
+    section_heading("RESULTS");
     if (!results_) {
         ImGui::TextDisabled("none yet");
         return;

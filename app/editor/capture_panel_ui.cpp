@@ -20,12 +20,6 @@ namespace rosemotion::editor {
 
 namespace {
 
-void heading(const char* title) {
-    ImGui::Dummy(ImVec2(0, 2));
-    ImGui::TextDisabled("%s", title);
-    ImGui::Separator();
-}
-
 bool input_text(const char* label, char* buf, std::size_t n, std::string& value) {
     if (std::string(buf) != value && !ImGui::IsAnyItemActive()) std::snprintf(buf, n, "%s", value.c_str());
     ImGui::SetNextItemWidth(-1);
@@ -67,7 +61,7 @@ void CapturePanel::draw(const std::string& config_folder) {
     draw_record_row(config_folder);
     draw_curves_plot();
     draw_status();
-    heading("MESSAGES");
+    section_heading("MESSAGES");
     ImGui::BeginChild("##capture-log", ImVec2(0, 0), false);
     for (const std::string& line : log_) ImGui::TextWrapped("%s", line.c_str());
     if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY() - 4) ImGui::SetScrollHereY(1.0f);
@@ -76,7 +70,7 @@ void CapturePanel::draw(const std::string& config_folder) {
 }
 
 void CapturePanel::draw_source_form() {
-    heading("SOURCE");
+    section_heading("SOURCE");
     const bool locked = live();
     if (locked) ImGui::BeginDisabled();
     const char* kinds[] = {"Synthetic", "Replay a file", "LeapC (Ultraleap service)", "WebSocket (Leap service)"};
@@ -141,7 +135,7 @@ void CapturePanel::draw_source_form() {
 }
 
 void CapturePanel::draw_status() {
-    heading("DEVICE");
+    section_heading("DEVICE");
     const DeviceStatus d = device_status();
     const bool leap_kind = form.kind == CaptureSourceKind::LeapC || form.kind == CaptureSourceKind::WebSocket;
     const std::string verdict = capture::presence_message(d.usb, service_reachable_);
@@ -173,7 +167,7 @@ void CapturePanel::draw_status() {
 }
 
 void CapturePanel::draw_record_row(const std::string& config_folder) {
-    heading("TAKE");
+    section_heading("TAKE");
     (void)config_folder;
     input_text("##folder", folder_buf_, sizeof folder_buf_, folder);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("The folder of dated takes (kept in the settings)");
@@ -223,7 +217,7 @@ void CapturePanel::draw_record_row(const std::string& config_folder) {
 
 // The chosen curves over the last window_s seconds, newest at the right.
 void CapturePanel::draw_curves_plot() {
-    heading("LIVE CURVES");
+    section_heading("LIVE CURVES");
     const char* refs[] = {"first frame", "AnyBody horizontal", "AnyBody vertical"};
     int ref = static_cast<int>(form.reference);
     ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x * 0.6f);

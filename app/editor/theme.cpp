@@ -102,4 +102,10 @@ float ui_font_size(int window_height) {
     return std::clamp(std::round(16.0f + (window_height - 720) * (3.0f / 360.0f)), 15.0f, 20.0f);
 }
 
+void section_heading(const char* title) {
+    ImGui::Dummy(ImVec2(0, 2));
+    ImGui::TextDisabled("%s", title);
+    ImGui::Separator();
+}
+
 }  // namespace rosemotion::editor

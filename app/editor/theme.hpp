@@ -35,5 +35,7 @@ ImFont* load_ui_font(ImGuiIO& io, float size_px);
 
 /// The font size for a window of this height: 16 px at 720, 19 px at 1080.
 float ui_font_size(int window_height);
+/// A side-panel section title: dim text over a separator (capture, AnyBody panels).
+void section_heading(const char* title);
 
 }  // namespace rosemotion::editor

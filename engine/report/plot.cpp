@@ -2,6 +2,8 @@
 // and by a software rasteriser (docs/report.md 2).
 #include "report/plot.hpp"
 
+#include "report/html.hpp"
+
 #include "render/font.hpp"
 
 #include <algorithm>
@@ -228,28 +230,8 @@ std::string hex(Rgb c) {
     return buf;
 }
 
-std::string xml_escape(const std::string& s) {
-    std::string out;
-    for (char ch : s) {
-        switch (ch) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += ch;
-        }
-    }
-    return out;
-}
+// SVG text: the page's escaping (&#39; is a character reference XML reads too).
+std::string xml_escape(const std::string& s) { return html_escape(s); }
 
 class SvgCanvas final : public Canvas {
 public:
