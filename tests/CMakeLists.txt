@@ -108,8 +108,10 @@ if(TARGET test_ui)
 endif()
 
 # House style, checked on the sources (label "style"): every C++ file follows
-# .clang-format, and no function is over 100 lines without a reason comment.
+# .clang-format, no function is over 100 lines without a reason comment, and
+# every docs/*.md the code cites is in the repository.
 add_test(NAME style/clang-format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
 add_test(NAME style/long-functions COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/long_functions.py --check
   ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/app)
-set_tests_properties(style/clang-format style/long-functions PROPERTIES LABELS style TIMEOUT 120)
+add_test(NAME style/doc-citations COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_doc_refs.sh)
+set_tests_properties(style/clang-format style/long-functions style/doc-citations PROPERTIES LABELS style TIMEOUT 120)

@@ -1,5 +1,5 @@
 // The editor's platform layer: where its GL context and its input come
-// from. Two hosts run the same UI code (docs/style.md: ImGui's platform /
+// from. Two hosts run the same UI code (Dear ImGui's platform /
 // renderer split, GLFW and OSMesa as interchangeable context providers):
 //
 // - GlfwHost: a GLFW 3.3 window with an OpenGL 3.3 core context, input from
