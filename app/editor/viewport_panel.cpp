@@ -177,6 +177,39 @@ std::vector<int> EditorApp::range_positions() const {
     return p;
 }
 
+namespace {
+
+// What the viewport shows, with its camera's view angles, for pictures that
+// frame themselves over several frames (a series, a sheet).
+render::ViewOptions printed_options(const Viewport3D& v) {
+    render::ViewOptions o = v.scene_options();
+    const render::Camera& cam = v.camera();
+    o.orbit = render::ViewOptions::Orbit{cam.azimuth_deg, cam.elevation_deg};
+    o.orthographic = cam.orthographic;
+    return o;
+}
+
+// Draws into an offscreen target of w x h and reads it back, leaving the
+// window's framebuffer bindings as they were.
+template <class Draw>
+render::Image draw_offscreen(const render::GlApi& gl, int w, int h, Draw&& draw) {
+    GLint draw_fb = 0, read_fb = 0;
+    gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fb);
+    gl.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fb);
+    render::Image img;
+    {
+        render::OffscreenTarget t(gl, w, h);
+        t.bind();
+        draw(t);
+        t.read(img);
+    }
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fb));
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fb));
+    return img;
+}
+
+}  // namespace
+
 // The series draws what the viewport shows (its camera, at the asked size);
 // the sheet frames all its cells with the viewport's view angles, as
 // `rosemotion render --sheet` does (render::frame_view, draw_contact_sheet).
@@ -185,10 +218,7 @@ PictureFns EditorApp::picture_fns() {
     f.frame = [this](int position, int w, int h) { return viewport_->snapshot(position, w, h); };
     f.series = [this](const std::vector<int>& positions, int w, int h) -> std::function<render::Image(int)> {
         const render::SceneInputs in = viewport_->scene_inputs();
-        render::ViewOptions o = viewport_->scene_options();
-        const render::Camera& cam = viewport_->camera();
-        o.orbit = render::ViewOptions::Orbit{cam.azimuth_deg, cam.elevation_deg};
-        o.orthographic = cam.orthographic;
+        const render::ViewOptions o = printed_options(*viewport_);
         std::vector<int> frames;
         for (int p : positions) frames.push_back(source_->animation_frame(p));
         const render::Framing framing =
@@ -196,28 +226,14 @@ PictureFns EditorApp::picture_fns() {
         return [this, in, o, framing, w, h](int p) {
             render::ViewOptions op = o;
             op.trail_first_frame = source_->animation_frame(source_->run_start(p));  // not across a cut
-            const render::GlApi& gl = renderer_->gl();
-            GLint draw_fb = 0, read_fb = 0;
-            gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fb);
-            gl.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fb);
-            render::Image img;
-            {
-                render::OffscreenTarget t(gl, w, h);
-                t.bind();
+            return draw_offscreen(renderer_->gl(), w, h, [&](render::OffscreenTarget& t) {
                 render::draw_view(*renderer_, in, op, framing, source_->animation_frame(p), t.viewport());
-                t.read(img);
-            }
-            gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fb));
-            gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fb));
-            return img;
+            });
         };
     };
     f.sheet = [this](const std::vector<int>& positions, int columns, int cw, int ch) {
         const render::SceneInputs in = viewport_->scene_inputs();
-        render::ViewOptions o = viewport_->scene_options();
-        const render::Camera& cam = viewport_->camera();
-        o.orbit = render::ViewOptions::Orbit{cam.azimuth_deg, cam.elevation_deg};
-        o.orthographic = cam.orthographic;
+        const render::ViewOptions o = printed_options(*viewport_);
         std::vector<int> frames;
         for (int p : positions) frames.push_back(source_->animation_frame(p));
         const render::SheetLayout layout =
@@ -233,20 +249,9 @@ PictureFns EditorApp::picture_fns() {
                       "%s  \xC2\xB7  frames %d\xE2\x80\x93%d of the clip  \xC2\xB7  %zu cells  \xC2\xB7  grid %g%s%s",
                       std::filesystem::path(source_->path()).filename().string().c_str(), c.in() + 1, c.out() + 1,
                       frames.size(), framing.grid_spacing, source_->unit().empty() ? "" : " ", source_->unit().c_str());
-        const render::GlApi& gl = renderer_->gl();
-        GLint draw_fb = 0, read_fb = 0;
-        gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &draw_fb);
-        gl.GetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fb);
-        render::Image img;
-        {
-            render::OffscreenTarget t(gl, layout.width, layout.height);
-            t.bind();
+        return draw_offscreen(renderer_->gl(), layout.width, layout.height, [&](render::OffscreenTarget&) {
             render::draw_contact_sheet(*renderer_, in, o, framing, layout, frames, head);
-            t.read(img);
-        }
-        gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(draw_fb));
-        gl.BindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(read_fb));
-        return img;
+        });
     };
     return f;
 }
