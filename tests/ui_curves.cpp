@@ -59,7 +59,8 @@ CsvAngles read_cli_csv(const std::string& path) {
     std::istringstream in(read_file(path));
     std::string line;
     while (std::getline(in, line) && line.rfind('#', 0) == 0) {}
-    REQUIRE(line == "frame,time_s,joint,x_deg,y_deg,z_deg");
+    // Conditioned takes add a "filled" column (gap filling).
+    REQUIRE((line == "frame,time_s,joint,x_deg,y_deg,z_deg" || line == "frame,time_s,joint,x_deg,y_deg,z_deg,filled"));
     CsvAngles a;
     while (std::getline(in, line)) {
         std::stringstream ls(line);
@@ -642,4 +643,125 @@ TEST_CASE(
     CHECK(!fs::exists(dir + "/nyquist.csv"));
     SignalForm off;
     CHECK(!off.options().has_value());
+}
+
+TEST_CASE("ui curves: Filtered draws the conditioned clip's curves over the raw ones, equal to convert --filter") {
+    const std::string dir = testutil::scratch_dir("ui_curves_filtered");
+    auto app = curves_editor();
+    run_frames(*app, 3);
+    auto cli_filtered = [&](const std::string& in, const std::string& name, std::vector<std::string> more = {}) {
+        const std::string out = dir + "/" + name + ".csv";
+        std::vector<std::string> argv{testutil::exe(), "convert",         in,          out,
+                                      "--filter",      "butterworth:6:4", "--max-gap", "200"};
+        argv.insert(argv.end(), more.begin(), more.end());
+        auto r = testutil::run(argv);
+        REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+        return read_cli_csv(out);
+    };
+    auto filtered = [&]() -> const AngleModel& {
+        app->conditioned_angles().wait();
+        run_frames(*app, 2);
+        INFO(app->conditioned_angles().error());
+        REQUIRE(app->conditioned_angles().model());
+        return *app->conditioned_angles().model();
+    };
+    // The toolbar's checkbox: with no filter chosen in the (export's) signal
+    // options it picks Butterworth at their cutoff, 6 Hz, order 4.
+    const auto t = app->curves().filtered_toggle();
+    REQUIRE(t.w > 0);
+    play(*app, "click left " + at(t.x + t.h / 2, t.y + t.h / 2) + "\nwait 2\n", 4);
+    REQUIRE(app->curves().show_filtered);
+    CHECK(app->export_panel().signal_form.filter == 1);
+    CHECK(!app->export_panel().signal_form.on);  // the export's own switch is untouched
+    {
+        const AngleModel& fm = filtered();
+        check_equal_to_cli(fm, cli_filtered(kPinch, "whole"));
+        check_equal_to_cli(app->angles(), cli_csv("first-frame", dir));  // the raw curves stay
+        CHECK(app->conditioned_angles().summary().find("Butterworth 6 Hz, order 4") != std::string::npos);
+        // Smoother than the raw curve: the mean squared second difference
+        // of the index's flexion is smaller.
+        auto roughness = [](const AngleModel& m) {
+            const CurveKey k{CurvesPanel::node_named("HandIndex2"), 0};
+            double s = 0;
+            for (int f = 2; f < m.frames(); ++f) {
+                const double d = m.value(f, k) - 2 * m.value(f - 1, k) + m.value(f - 2, k);
+                s += d * d;
+            }
+            return s / (m.frames() - 2);
+        };
+        MESSAGE("index flexion roughness: raw " << roughness(app->angles()) << ", filtered " << roughness(fm));
+        CHECK(roughness(fm) < 0.5 * roughness(app->angles()));
+    }
+    // The picture: filtered solid, raw dimmed, both values in the legend.
+    play(*app, "mouse 640 200\nwait 2\n", 3);  // no tooltip
+    app->transport().seek_frame(app->source().frames() / 2, app->source());
+    REQUIRE(app->frame(true));
+    auto c = rendertest::check_baseline("ui_curves_filtered_720", app->last_capture());
+    INFO(c.message);
+    CHECK(c.ok);
+
+    // The reference switch re-conditions and re-solves.
+    app->angles().set_reference(ReferenceMode::AnyBodyHorizontal);
+    app->angles().wait();
+    run_frames(*app, 1);
+    {
+        const AngleModel& fm = filtered();
+        CHECK(fm.options().reference == ReferenceMode::AnyBodyHorizontal);
+        check_equal_to_cli(fm, cli_filtered(kPinch, "horizontal", {"--reference", "anybody-horizontal"}));
+    }
+    app->angles().set_reference(ReferenceMode::FirstFrame);
+    app->angles().wait();
+
+    // A cut before a new in/out range: the saved edit on the command line.
+    key_at(*app, 20, "I");
+    key_at(*app, 40, "O");
+    key_at(*app, 30, "DELETE");
+    key_at(*app, 50, "I");
+    key_at(*app, 120, "O");
+    app->angles().wait();
+    run_frames(*app, 1);
+    const std::string edit = dir + "/pinch.rmedit";
+    REQUIRE(app->save_edit(edit));
+    {
+        const AngleModel& fm = filtered();
+        check_equal_to_cli(fm, cli_filtered(edit, "edit"));
+        // On the clip's time axis: within the in/out range, increasing.
+        const double in_s = app->source().time_s(app->source().clip().in()),
+                     out_s = app->source().time_s(app->source().clip().out());
+        for (int f = 0; f < fm.frames(); ++f) {
+            CHECK(fm.time_s(f) >= in_s - 0.02);
+            CHECK(fm.time_s(f) <= out_s + 0.02);
+            if (f > 0) CHECK(fm.time_s(f) > fm.time_s(f - 1));
+        }
+    }
+    // An in/out range across the cut: no filtered frame is placed inside it
+    // (the conditioned take fills the cut's stretch of time, which has no
+    // place on the clip's axis), the rest follow the clip's time.
+    key_at(*app, 5, "I");
+    key_at(*app, 60, "O");
+    app->angles().wait();
+    run_frames(*app, 1);
+    {
+        const AngleModel& fm = filtered();
+        const AngleModel& raw = app->angles();
+        REQUIRE(raw.frames() > 0);
+        for (int f = 1; f < fm.frames(); ++f) CHECK(fm.time_s(f) - fm.time_s(f - 1) < 0.05);
+        // The last resampled frame lies within one frame interval (~18 ms) of the out frame.
+        CHECK(std::abs(fm.time_s(fm.frames() - 1) - raw.time_s(raw.frames() - 1)) < 0.018);
+    }
+
+    // A cutoff at or above Nyquist: the command line's message in the
+    // toolbar, the raw curves stay.
+    app->export_panel().signal_form.cutoff_hz = 40;  // the median rate is ~56 Hz
+    run_frames(*app, 1);
+    app->conditioned_angles().wait();
+    run_frames(*app, 1);
+    CHECK(app->conditioned_angles().error().find("Nyquist") != std::string::npos);
+    CHECK(!app->conditioned_angles().model());
+    CHECK(app->angles().solved());
+    // Off: forgotten.
+    app->curves().show_filtered = false;
+    run_frames(*app, 1);
+    CHECK(!app->conditioned_angles().model());
+    CHECK(app->conditioned_angles().error().empty());
 }

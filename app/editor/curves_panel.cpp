@@ -22,6 +22,9 @@ constexpr ImU32 kCurveColours[] = {
     palette::rgba(230, 120, 180), palette::rgba(170, 180, 90),
 };
 ImU32 colour(std::size_t i) { return kCurveColours[i % (sizeof kCurveColours / sizeof kCurveColours[0])]; }
+ImU32 with_alpha(ImU32 c, unsigned alpha) {
+    return (c & ~IM_COL32_A_MASK) | (static_cast<ImU32>(alpha) << IM_COL32_A_SHIFT);
+}
 
 // A "nice" step (1, 2, 5 x 10^k) so that `span` holds about `n` steps.
 double nice_step(double span, double n) {
@@ -108,6 +111,17 @@ std::string CurvesPanel::label(const AngleModel& model, CurveKey k) {
     return n + " \xC2\xB7 " + AngleModel::axis_name(k.axis);
 }
 
+void CurvesPanel::draw_filter_popup() {
+    if (!ImGui::BeginPopup("##filter-settings")) return;
+    ImGui::TextUnformatted("Filtered curves");
+    ImGui::TextDisabled("The clip conditioned as the export's signal options do (the same settings)");
+    ImGui::Separator();
+    ImGui::PushItemWidth(ImGui::GetFontSize() * 15);
+    signal_fields(*filter_form);
+    ImGui::PopItemWidth();
+    ImGui::EndPopup();
+}
+
 void CurvesPanel::draw_toolbar(AngleModel* model) {
     ImGui::AlignTextToFramePadding();
     ImGui::TextUnformatted("Curves");
@@ -140,8 +154,26 @@ void CurvesPanel::draw_toolbar(AngleModel* model) {
     ImGui::SameLine();
     curve_picker("##curve-pick", curves, model->options().hand);
     ImGui::SameLine();
-    if (ImGui::Button("Range of motion")) rom_open = !rom_open;
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Min, max and range of each curve over the in/out range");
+    if (ImGui::Checkbox("Filtered", &show_filtered) && show_filtered && filter_form->filter == 0)
+        filter_form->filter = 1;  // Butterworth at the form's cutoff
+    {
+        const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+        filtered_toggle_ = {a.x, a.y, b.x - a.x, b.y - a.y};
+    }
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "Also draw the curves of the clip resampled / gap-filled / low-pass filtered (zero lag),\n"
+            "solid over the raw ones; the settings are the export panel's signal options");
+    ImGui::SameLine(0, 2);
+    if (ImGui::ArrowButton("##filter-open", ImGuiDir_Down)) ImGui::OpenPopup("##filter-settings");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Filter settings (cutoff, order, resampling, gap filling)");
+    draw_filter_popup();
+    ImGui::SameLine();
+    if (ImGui::Button("ROM")) rom_open = !rom_open;
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "Range of motion: min, max and range of each curve over the in/out range\n(of the filtered curves when "
+            "they are shown)");
     if (model->solving()) {
         ImGui::SameLine(0, 16);
         ImGui::TextDisabled("solving the new range\xE2\x80\xA6");
@@ -171,16 +203,16 @@ bool CurvesPanel::joined(const AngleModel& m, int f, double gap_s) const {
     return true;
 }
 
-void CurvesPanel::update_envelope(const AngleModel& m, const TimelineGeometry& g, double gap_s) {
-    if (env_.generation == m.generation() && env_.x0 == g.x0 && env_.x1 == g.x1 && env_.t0 == g.t0 && env_.t1 == g.t1 &&
-        env_.gap_s == gap_s && env_.curves == curves && env_.cuts == cuts_s_)
+void CurvesPanel::update_envelope(Envelope& env, const AngleModel& m, const TimelineGeometry& g, double gap_s) {
+    if (env.generation == m.generation() && env.x0 == g.x0 && env.x1 == g.x1 && env.t0 == g.t0 && env.t1 == g.t1 &&
+        env.gap_s == gap_s && env.curves == curves && env.cuts == cuts_s_)
         return;
     ++envelope_builds_;
-    env_ = {m.generation(), g.x0, g.x1, g.t0, g.t1, gap_s, curves, cuts_s_, 1e300, -1e300, {}, {}};
+    env = {m.generation(), g.x0, g.x1, g.t0, g.t1, gap_s, curves, cuts_s_, 1e300, -1e300, {}, {}};
     for (const CurveKey& k : curves) {
         double a, b;
         m.min_max(k, 0, m.frames(), a, b);
-        if (a <= b) env_.lo = std::min(env_.lo, a), env_.hi = std::max(env_.hi, b);
+        if (a <= b) env.lo = std::min(env.lo, a), env.hi = std::max(env.hi, b);
     }
     const std::vector<double>& times = m.times();
     auto frame_at = [&](double t) {
@@ -206,16 +238,16 @@ void CurvesPanel::update_envelope(const AngleModel& m, const TimelineGeometry& g
                 hi[static_cast<std::size_t>(c)] = static_cast<float>(b);
             f = f_end;
         }
-        env_.a.push_back(std::move(lo));
-        env_.b.push_back(std::move(hi));
+        env.a.push_back(std::move(lo));
+        env.b.push_back(std::move(hi));
     }
 }
 
 // Zoomed in (fewer frames than pixel columns): lines through the samples,
 // broken where the hand was lost, at cuts and where a value is not
 // measured. Else the cached envelope: min..max per pixel column.
-void CurvesPanel::draw_curve_lines(ImDrawList* dl, const AngleModel& m, const TimelineGeometry& g, double gap_s,
-                                   float top, float bottom) {
+void CurvesPanel::draw_curve_lines(ImDrawList* dl, const AngleModel& m, const Envelope& env, const TimelineGeometry& g,
+                                   double gap_s, float top, float bottom, unsigned alpha, float thickness) {
     const std::vector<double>& times = m.times();
     auto frame_at = [&](double t) {
         return static_cast<int>(std::lower_bound(times.begin(), times.end(), t) - times.begin());
@@ -225,11 +257,11 @@ void CurvesPanel::draw_curve_lines(ImDrawList* dl, const AngleModel& m, const Ti
     const int columns = static_cast<int>(g.x1 - g.x0);
     for (std::size_t ci = 0; ci < curves.size(); ++ci) {
         const CurveKey k = curves[ci];
-        const ImU32 col = colour(ci);
+        const ImU32 col = with_alpha(colour(ci), alpha);
         if (fb - fa <= columns) {
             std::vector<ImVec2> pts;
             auto flush = [&] {
-                if (pts.size() > 1) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, 1.6f);
+                if (pts.size() > 1) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, 0, thickness);
                 pts.clear();
             };
             for (int f = fa; f < fb; ++f) {
@@ -243,12 +275,13 @@ void CurvesPanel::draw_curve_lines(ImDrawList* dl, const AngleModel& m, const Ti
             flush();
             continue;
         }
-        const std::vector<float>& a = env_.a[ci];
-        const std::vector<float>& b = env_.b[ci];
+        const std::vector<float>& a = env.a[ci];
+        const std::vector<float>& b = env.b[ci];
+        const float half = thickness * 0.5f;
         for (std::size_t c = 0; c < a.size(); ++c) {
             if (std::isnan(a[c])) continue;
             const float x = g.x0 + static_cast<float>(c) + 0.5f;
-            dl->AddRectFilled(ImVec2(x - 0.8f, y_of(b[c]) - 0.8f), ImVec2(x + 0.8f, y_of(a[c]) + 0.8f), col);
+            dl->AddRectFilled(ImVec2(x - half, y_of(b[c]) - half), ImVec2(x + half, y_of(a[c]) + half), col);
         }
     }
 }
@@ -290,8 +323,8 @@ int CurvesPanel::best_corner(const AngleModel& m, const TimelineGeometry& g, flo
 // The plot: grid with degree and second labels, the curves (envelope per
 // pixel column, or lines when zoomed in), the playhead, the legend. Over
 // 100 lines: one drawing pass whose parts share the same mappings.
-void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport& transport, const TimelineGeometry& g,
-                            double in_s, double out_s) {
+void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const MotionSource& source, Transport& transport,
+                            const TimelineGeometry& g, double in_s, double out_s) {
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const float font = ImGui::GetFontSize();
     const ImVec2 cur = ImGui::GetCursorScreenPos();
@@ -307,8 +340,15 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     }
     // y range: all shown curves over the whole solve (stable while panning).
     const double gap_s = std::max(0.25, 10 * source.mean_interval_s());
-    update_envelope(m, g, gap_s);
+    update_envelope(env_, m, g, gap_s);
+    if (filtered && filtered->solved()) {
+        update_envelope(env_filtered_, *filtered, g, gap_s);
+    } else {
+        filtered = nullptr;
+        env_filtered_.generation = -1;
+    }
     double lo = env_.lo, hi = env_.hi;
+    if (filtered) lo = std::min(lo, env_filtered_.lo), hi = std::max(hi, env_filtered_.hi);
     if (lo > hi) lo = -1, hi = 1;  // nothing measured in any shown curve
     if (hi - lo < 1) lo -= 0.5, hi += 0.5;
     const double pad = (hi - lo) * 0.08;
@@ -338,12 +378,10 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     (void)px_per_s;
 
     // Curves, then the cut points as on the timeline (dashed).
-    const std::vector<double>& times = m.times();
-    auto frame_at = [&](double t) {
-        return static_cast<int>(std::lower_bound(times.begin(), times.end(), t) - times.begin());
-    };
     dl->PushClipRect(ImVec2(x0, top), ImVec2(x1, bottom), true);
-    draw_curve_lines(dl, m, g, gap_s, top, bottom);
+    // Under filtered curves the raw ones are dimmed.
+    draw_curve_lines(dl, m, env_, g, gap_s, top, bottom, filtered ? 95u : 255u, 1.6f);
+    if (filtered) draw_curve_lines(dl, *filtered, env_filtered_, g, gap_s, top, bottom, 255u, 2.0f);
     for (double c : cuts_s_) {
         const float x = std::round(g.x_of(c)) + 0.5f;
         for (float y = top; y < bottom; y += 6)
@@ -355,29 +393,56 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     // Playhead, with a dot on each curve at the shown frame.
     const float px = std::round(g.x_of(transport.time_s())) + 0.5f;
     dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), palette::kPlayhead, 2);
-    const int fcur = std::min(m.frames() - 1, std::max(0, frame_at(transport.time_s() + 1e-9) - 1));
-    const bool near = std::abs(times[static_cast<std::size_t>(fcur)] - transport.time_s()) <= gap_s;
-    if (near)
+    // The frame shown at the playhead of a model (-1: none near it).
+    auto frame_near = [&](const AngleModel& am) {
+        const std::vector<double>& ts = am.times();
+        const auto it = std::lower_bound(ts.begin(), ts.end(), transport.time_s() + 1e-9);
+        const int f = std::min(am.frames() - 1, std::max(0, static_cast<int>(it - ts.begin()) - 1));
+        return std::abs(ts[static_cast<std::size_t>(f)] - transport.time_s()) <= gap_s ? f : -1;
+    };
+    const int fcur = std::max(0, frame_near(m));
+    const bool near = frame_near(m) >= 0;
+    const int ffil = filtered ? frame_near(*filtered) : -1;
+    const AngleModel* dot_model = filtered ? filtered : &m;
+    const int fdot = filtered ? ffil : near ? fcur : -1;
+    if (fdot >= 0)
         for (std::size_t ci = 0; ci < curves.size(); ++ci)
-            if (m.measured(fcur, curves[ci]))
-                dl->AddCircleFilled(ImVec2(px, y_of(m.value(fcur, curves[ci]))), 3.5f, colour(ci));
+            if (dot_model->measured(fdot, curves[ci]))
+                dl->AddCircleFilled(ImVec2(px, y_of(dot_model->value(fdot, curves[ci]))), 3.5f, colour(ci));
     dl->PopClipRect();
 
     // Legend, top right: swatch, name, value at the playhead.
     float lw = 0;
     std::vector<std::string> texts;
-    for (const CurveKey& k : curves) {
+    // "  12.34°" of a model's frame f (-1: no frame near the playhead).
+    auto value_text = [](const AngleModel& am, int f, CurveKey k) {
         char v[48];
-        double val = near ? m.value(fcur, k) : 0.0;
+        double val = f >= 0 ? am.value(f, k) : 0.0;
         if (std::abs(val) < 0.005) val = 0;  // no "-0.00"
-        if (near && !m.measured(fcur, k))
+        if (f >= 0 && !am.measured(f, k))
             std::snprintf(v, sizeof v, "  not measured");
         else
-            std::snprintf(v, sizeof v, near ? "  %7.2f\xC2\xB0" : "       \xE2\x80\x93", val);
-        texts.push_back(label(m, k) + v);
+            std::snprintf(v, sizeof v, f >= 0 ? "  %7.2f\xC2\xB0" : "       \xE2\x80\x93", val);
+        return std::string(v);
+    };
+    for (const CurveKey& k : curves) {
+        // Filtered: its value, then the raw one (once when neither is measured).
+        const std::string raw = value_text(m, near ? fcur : -1, k);
+        std::string text = label(m, k);
+        if (filtered) {
+            const std::string fil = value_text(*filtered, ffil, k);
+            text += fil == raw && raw == "  not measured" ? raw : fil + "  raw" + raw;
+        } else {
+            text += raw;
+        }
+        texts.push_back(std::move(text));
         lw = std::max(lw, ImGui::CalcTextSize(texts.back().c_str()).x);
     }
-    const float row = font + 3, box_w = lw + 42, box_h = row * static_cast<float>(texts.size()) + 8;
+    const float note_w = legend_note_.empty() ? 0 : ImGui::CalcTextSize(legend_note_.c_str()).x - 20;
+    lw = std::max(lw, std::min(note_w, (x1 - x0) * 0.6f - 42));
+    const float row = font + 3, box_w = lw + 42;
+    const float note_h = legend_note_.empty() ? 0 : row;
+    const float box_h = row * static_cast<float>(texts.size()) + 8 + note_h;
     // The corner where the curves least pass under the box (kept until the
     // curves, the time axis or the plot's size change).
     const std::array<long, 4> key{envelope_builds_, static_cast<long>(top), static_cast<long>(bottom),
@@ -388,8 +453,13 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
     }
     const bool right = legend_corner_ == 0 || legend_corner_ == 2, upper = legend_corner_ < 2;
     const float bx0 = right ? x1 - 8 - box_w : x0 + 8, by0 = upper ? top + 3 : bottom - 3 - box_h;
-    const float lx = bx0 + 8, ly = by0 + 5;
+    const float lx = bx0 + 8, ly = by0 + 5 + note_h;
     dl->AddRectFilled(ImVec2(bx0, by0), ImVec2(bx0 + box_w, by0 + box_h), palette::rgba(20, 21, 25, 215), 4);
+    if (!legend_note_.empty()) {
+        dl->PushClipRect(ImVec2(bx0, by0), ImVec2(bx0 + box_w - 6, by0 + box_h), true);
+        dl->AddText(ImVec2(lx, by0 + 5), legend_note_colour_, legend_note_.c_str());
+        dl->PopClipRect();
+    }
     for (std::size_t i = 0; i < texts.size(); ++i) {
         const float y = ly + row * static_cast<float>(i);
         dl->AddRectFilled(ImVec2(lx, y + font * 0.45f), ImVec2(lx + 14, y + font * 0.45f + 3), colour(i), 1);
@@ -407,7 +477,8 @@ void CurvesPanel::draw_plot(AngleModel& m, const MotionSource& source, Transport
 }
 
 void CurvesPanel::draw(const LayoutRects::Rect& r, AngleModel* model, const MotionSource& source, Transport& transport,
-                       const TimelineGeometry& g, double in_s, double out_s, const std::vector<double>& cuts_s) {
+                       const TimelineGeometry& g, double in_s, double out_s, const std::vector<double>& cuts_s,
+                       const ConditionedAngles* conditioned) {
     cuts_s_ = cuts_s;
     ImGui::SetNextWindowPos(ImVec2(r.x, r.y));
     ImGui::SetNextWindowSize(ImVec2(r.w, r.h));
@@ -420,15 +491,34 @@ void CurvesPanel::draw(const LayoutRects::Rect& r, AngleModel* model, const Moti
     ImGui::PopStyleColor();
     ImGui::GetWindowDrawList()->AddLine(ImVec2(r.x, r.y), ImVec2(r.x + r.w, r.y), palette::kBorder);
     draw_toolbar(model);
+    // The filtered curves' state: the legend's first line.
+    legend_note_.clear();
+    if (show_filtered && conditioned) {
+        legend_note_colour_ = palette::kTextDim;
+        if (!conditioned->error().empty()) {
+            legend_note_ = "Filter: " + conditioned->error();
+            legend_note_colour_ = palette::rgba(235, 115, 97);
+        } else if (conditioned->running()) {
+            legend_note_ = "Filtering\xE2\x80\xA6";
+        } else if (conditioned->model()) {
+            legend_note_ = "Filtered: " + conditioned->summary();
+        }
+    }
+    const AngleModel* filtered = show_filtered && conditioned ? conditioned->model().get() : nullptr;
     if (model && model->available())
-        draw_plot(*model, source, transport, g, in_s, out_s);
+        draw_plot(*model, filtered, source, transport, g, in_s, out_s);
     else
         ImGui::TextDisabled("Joint-angle curves need a Leap recording or take.");
     ImGui::End();
-    if (rom_open) draw_rom(model);
+    if (rom_open) {
+        if (filtered && filtered->solved())
+            draw_rom(filtered, "filtered: " + conditioned->summary());
+        else
+            draw_rom(model);
+    }
 }
 
-void CurvesPanel::draw_rom(AngleModel* model) {
+void CurvesPanel::draw_rom(const AngleModel* model, const std::string& what) {
     ImGui::SetNextWindowSize(ImVec2(440, 360), ImGuiCond_Appearing);
     if (!ImGui::Begin("Range of motion", &rom_open, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
         ImGui::End();
@@ -441,6 +531,7 @@ void CurvesPanel::draw_rom(AngleModel* model) {
     }
     ImGui::TextDisabled("%d frames of the in/out range, %s reference%s", model->frames(),
                         to_string(model->options().reference), model->anybody_values() ? ", AnyBody values" : "");
+    if (!what.empty()) ImGui::TextDisabled("%s", what.c_str());
     if (ImGui::Button("Copy")) ImGui::SetClipboardText(model->rom_csv(curves).c_str());
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Copy the table as CSV");
     ImGui::SameLine();

@@ -5,6 +5,7 @@
 #include "editor/angle_model.hpp"
 #include "editor/anybody_panel.hpp"
 #include "editor/capture_panel.hpp"
+#include "editor/conditioned_angles.hpp"
 #include "editor/curves_panel.hpp"
 #include "editor/export_panel.hpp"
 #include "editor/file_browser.hpp"
@@ -73,6 +74,8 @@ EditorApp::EditorApp(std::unique_ptr<EditorHost> host, const std::string& file, 
     browser_ = std::make_unique<FileBrowser>();
     curves_ = std::make_unique<CurvesPanel>();
     export_ = std::make_unique<ExportPanel>();
+    conditioned_ = std::make_unique<ConditionedAngles>();
+    curves_->filter_form = &export_->signal_form;  // what the curves show is what the export writes
     export_->fill_clip = [this](ExportRequest& q) { fill_export_clip(q); };
     live_capture_ = std::make_unique<CapturePanel>();
     live_capture_->folder = prefs_.capture_folder;

@@ -29,6 +29,7 @@ struct ImDrawList;
 namespace rosemotion::editor {
 
 class AngleModel;
+class ConditionedAngles;
 class AnyBodyPanel;
 class CapturePanel;
 class CurvesPanel;
@@ -192,6 +193,8 @@ public:
     AngleModel& angles() { return *angles_; }
     std::shared_ptr<const AngleModel> angles_shared() const { return angles_; }
     CurvesPanel& curves() { return *curves_; }
+    /// The filtered curves' conditioning and solve (conditioned_angles.hpp).
+    ConditionedAngles& conditioned_angles() { return *conditioned_; }
     ExportPanel& export_panel() { return *export_; }
     /// The live capture panel and the AnyBody panel (issue 12), shown in
     /// the side panel when chosen (side_mode(): 0 inspector, 1 capture, 2 AnyBody).
@@ -309,6 +312,7 @@ private:
     std::unique_ptr<TimelineLanes> build_lanes() const;
     std::shared_ptr<AngleModel> angles_;  // curves_panel.hpp, export_panel.hpp
     std::unique_ptr<CurvesPanel> curves_;
+    std::unique_ptr<ConditionedAngles> conditioned_;
     std::unique_ptr<ExportPanel> export_;
     // View > Joint-angle curves: shown when a file with angles opens, until
     // the user toggles them (C, the menu); then their choice stays.
@@ -322,6 +326,15 @@ private:
         int in = -1, out = -1, clip = -1;
         bool operator==(const AnglesKey&) const = default;
     } angles_key_;
+    // What the filtered curves were conditioned for (empty: none asked).
+    struct ConditionKey {
+        AnglesKey angles;
+        const FrameStore* store = nullptr;
+        int reference = -1, hand = -1, filter = 0, order = 0;
+        double resample_hz = 0, cutoff_hz = 0, max_gap_ms = 0;
+        bool operator==(const ConditionKey&) const = default;
+    } condition_key_;
+    void sync_conditioned();
     LayoutRects::Rect curves_rect_;
 };
 

@@ -5,6 +5,7 @@
 // menu, "Save edit as" and the unsaved-changes prompt before opening another
 // file or closing the window.
 #include "editor/angle_model.hpp"
+#include "editor/conditioned_angles.hpp"
 #include "editor/editor_app.hpp"
 #include "editor/export_panel.hpp"
 #include "editor/file_browser.hpp"
@@ -130,6 +131,8 @@ void EditorApp::install(Loaded l) {
     angles_ = std::move(l.angles);
     if (!curves_chosen_) curves_shown_ = angles_ && angles_->available();
     angles_key_ = {};
+    conditioned_->clear();
+    condition_key_ = {};
     sync_angles();
     transport_ = Transport{};
     view_t1_ = -1;

@@ -504,13 +504,20 @@ bool draw_signal_form(SignalForm& f) {
         ImGui::SetTooltip("Condition the clip before the solve, as rosemotion convert --resample --filter --max-gap");
     if (!f.on) return changed;
     ImGui::Indent();
+    changed = signal_fields(f) || changed;
+    ImGui::Unindent();
+    return changed;
+}
+}  // namespace
+
+bool signal_fields(SignalForm& f) {
     ImGui::InputDouble("Resample Hz", &f.resample_hz, 10, 50, "%.3f");
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
             "0: the recording's times (a filter resamples at the median rate); positions cubic, "
             "bases SLERP");
     const char* filters[] = {"No filter", "Butterworth, cutoff", "Butterworth, cutoff from the data (Winter)"};
-    changed = ImGui::Combo("Filter", &f.filter, filters, 3) || changed;
+    bool changed = ImGui::Combo("Filter", &f.filter, filters, 3);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Zero-lag low-pass (forward and backward), docs/signals.md 3");
     if (f.filter == 1) ImGui::InputDouble("Cutoff Hz", &f.cutoff_hz, 0.5, 1, "%.2f");
     if (f.filter != 0) {
@@ -521,10 +528,8 @@ bool draw_signal_form(SignalForm& f) {
     ImGui::InputDouble("Max gap ms", &f.max_gap_ms, 10, 50, "%.0f");
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("Fill holes of at most this length (cubic, SLERP; marked filled); 0: no filling");
-    ImGui::Unindent();
     return changed;
 }
-}  // namespace
 
 // The window: format, its options, the path, the range, Export / progress and Cancel.
 // Over 100 lines: one form whose parts depend on the format.

@@ -96,6 +96,12 @@ struct SignalForm {
     std::optional<SignalOptions> options() const;
 };
 
+/// The fields of a SignalForm but its `on` switch (resample rate, filter,
+/// cutoff, order, max gap), as ImGui widgets; true when the filter kind
+/// changed (and with it the fields shown). The
+/// export window and the curves panel's filter popup.
+bool signal_fields(SignalForm& f);
+
 /// Runs one request synchronously (the worker calls it). `cancel` is looked
 /// at between the solve and the write; `progress` goes 0..1. Throws
 /// InputError / std::runtime_error naming the file.
