@@ -9,7 +9,10 @@
 # JOBS=N: build parallelism (default 2); FUZZ_NO_BUILD=1: skip the build;
 # FUZZ_NICE=N: the fuzzers' niceness (default 19: builds on the machine keep
 # priority); FUZZ_TIMEOUT=S: seconds one input may take (default 60: at nice 19
-# on a busy machine a fuzzer can wait seconds for a core, libFuzzer times wall clock).
+# on a busy machine a fuzzer can wait seconds for a core, libFuzzer times wall clock);
+# FUZZ_MAX_LEN=B: the largest input the fuzzers make (default 65536; 4096 runs
+# several times more executions per second on the same seeds, cut to that size);
+# FUZZ_RUNS=N: stop a harness after N executions (SECONDS stays the time limit).
 # Exit status: 0 when nothing new was found, 1 otherwise.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -61,7 +64,10 @@ for n in "${names[@]}"; do
   log="$build/fuzz-$n.log"
   # -max_len: real seeds are larger than libFuzzer's default 4 KiB; mutated
   # inputs stay below 64 KiB so that executions stay fast.
-  nice -n "${FUZZ_NICE:-19}" "$build/tests/fuzz/fuzz_$n" "$corpus" -max_total_time="$seconds" -max_len=65536 -timeout="${FUZZ_TIMEOUT:-60}" \
+  runs=()
+  [ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
+  nice -n "${FUZZ_NICE:-19}" "$build/tests/fuzz/fuzz_$n" "$corpus" -max_total_time="$seconds" -max_len="${FUZZ_MAX_LEN:-65536}" \
+    "${runs[@]}" -timeout="${FUZZ_TIMEOUT:-60}" \
     -rss_limit_mb=2048 -artifact_prefix="$found/" -print_final_stats=1 -close_fd_mask=3 >"$log" 2>&1 || true
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n1)
@@ -83,7 +89,7 @@ for n in "${names[@]}"; do
   files=$(find "$corpus" -type f | wc -l)
   kib=$(du -sk "$corpus" | cut -f1)
   printf '%-16s %14s %10s %8s %s\n' "$n" "${execs:-?}" "${rate:-?}" "$files" "$findings"
-  echo "$(date -u +%FT%TZ) $n seconds=$seconds executions=${execs:-?} exec_per_s=${rate:-?} corpus_files=$files" \
+  echo "$(date -u +%FT%TZ) $n seconds=$seconds max_len=${FUZZ_MAX_LEN:-65536} executions=${execs:-?} exec_per_s=${rate:-?} corpus_files=$files" \
     "corpus_kib=$kib findings=$findings" >>"$build/fuzz-history.txt"
 done
 exit $new

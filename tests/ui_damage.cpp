@@ -5,6 +5,7 @@
 // nothing again, a playing one only part of the window.
 #include "test_util.hpp"
 
+#include "editor/angle_model.hpp"
 #include "editor/curves_panel.hpp"
 #include "editor/damage.hpp"
 #include "editor/editor_app.hpp"
@@ -12,6 +13,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -109,4 +111,57 @@ TEST_CASE("ui damage: the partially redrawn window equals a full redraw, frame b
     // The curves' envelope was reused while playing and scrubbing: it is
     // computed again only for a new solve, x axis or cut.
     CHECK(app->curves().envelope_builds() < 12);
+}
+
+TEST_CASE("ui damage: while a long take's new solve runs, its plot is drawn as it was and only the playhead moves") {
+    // A take longer than AngleModel::kBackgroundFrames: its solves run in the background.
+    const std::string dir = testutil::scratch_dir("ui_damage_long");
+    const std::string take = dir + "/long.take";
+    auto r = testutil::run({testutil::exe(), "record", "--source", "synthetic:mix", "--rate", "120",
+                            "--as-fast-as-possible", "--duration", "480", "--hand", "right", "--out", take});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    HostOptions o;
+    o.width = 1280;
+    o.height = 720;
+    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    const int n = app->source().frames();
+    REQUIRE(n > static_cast<int>(AngleModel::kBackgroundFrames));
+    app->frame();
+    app->angles().wait();
+    for (int i = 0; i < 2; ++i) frame_equals_full(*app);
+    app->edit([&](EditSession& e) { e.set_in_out(n / 3, n / 3 + n / 20); });
+    app->angles().wait();
+    for (int i = 0; i < 2; ++i) frame_equals_full(*app);
+    const render::Image before = app->last_capture();
+    const float head_before = app->timeline().x_of(app->transport().time_s());
+
+    // Pixels of the plot that differ, but for the columns of the playhead
+    // (before and now).
+    auto plot_changes = [&](const render::Image& a, const render::Image& b, float head_now) {
+        const auto p = app->curves().plot();
+        long d = 0;
+        for (int y = static_cast<int>(p.y) + 1; y < static_cast<int>(p.y + p.h) - 1; ++y)
+            for (int x = static_cast<int>(p.x) + 1; x < static_cast<int>(p.x + p.w) - 1; ++x) {
+                if (std::abs(x - head_before) < 4 || std::abs(x - head_now) < 4) continue;
+                const std::uint8_t *pa = a.pixel(x, y), *pb = b.pixel(x, y);
+                d += pa[0] != pb[0] || pa[1] != pb[1] || pa[2] != pb[2];
+            }
+        return d;
+    };
+    // The cut: the timeline shows the new clip at once, the curves' new
+    // solve runs meanwhile; the plot is the last one, unchanged, and not
+    // drawn again (the partial redraw still equals a full one).
+    app->edit([&](EditSession& e) { e.cut(n / 3, n / 3 + n / 20); });
+    REQUIRE(app->angles().solving());
+    frame_equals_full(*app);
+    CHECK(app->curves().kept());
+    const float head_now = app->timeline().x_of(app->transport().time_s());
+    CHECK(plot_changes(before, app->last_capture(), head_now) == 0);
+    // Once the solve is in, the curves of the new clip are drawn.
+    app->angles().wait();
+    frame_equals_full(*app);
+    CHECK(!app->curves().kept());
+    const long changed = plot_changes(before, app->last_capture(), head_now);
+    MESSAGE("plot pixels changed once the new solve was in: " << changed);
+    CHECK(changed > 1000);
 }

@@ -103,7 +103,7 @@ bool AngleModel::poll() {
         retired_.erase(it, retired_.end());
     }
     if (!job_ || !job_->done) return false;
-    job_->thread.join();
+    if (job_->thread.joinable()) job_->thread.join();  // wait() may have joined it
     // Swapped, not moved: the job takes the replaced solve away with it.
     std::swap(frames_, job_->frames);
     std::swap(result_, job_->result);

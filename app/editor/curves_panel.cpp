@@ -1,4 +1,5 @@
 #include "editor/curves_panel.hpp"
+#include "editor/damage.hpp"
 #include "editor/theme.hpp"
 
 #include "util/io_util.hpp"
@@ -332,10 +333,50 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
     const float x0 = g.x0, x1 = g.x1;
     const float top = cur.y + 4, bottom = cur.y + avail.y - std::round(font * 1.3f);
     plot_ = {x0, top, x1 - x0, std::max(1.0f, bottom - top)};
+    const float ph = bottom - top;
+    // Scrub: press or drag in the plot.
+    auto scrub_button = [&] {
+        ImGui::SetCursorScreenPos(ImVec2(x0, top));
+        ImGui::InvisibleButton("##curves-plot", ImVec2(std::max(1.0f, x1 - x0), std::max(1.0f, ph)));
+        scrubbing_ = ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left);
+        if (scrubbing_) {
+            const double t = std::clamp(g.time_at(ImGui::GetIO().MousePos.x), g.t0, g.t1);
+            transport.seek_frame(source.nearest_frame(t), source);
+        }
+    };
+    auto playhead_line = [&] {
+        const float px = std::round(g.x_of(transport.time_s())) + 0.5f;
+        dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), palette::kPlayhead, 2);
+        return px;
+    };
+    // A take long enough to be solved in the background: while a new solve
+    // runs (after a cut, an undo, a new in/out range) the plot as it was
+    // drawn last is drawn again, unchanged, so it costs neither the
+    // envelope of the old solve on the new time axis nor drawing that part
+    // of the window again; only the playhead moves. Once the view is zoomed
+    // or panned meanwhile, the old solve is drawn on the new axis instead.
+    const bool keep = source.frames() > static_cast<int>(AngleModel::kBackgroundFrames);
+    const std::array<float, 4> plot_key{x0, x1, top, bottom};
+    if (keep && m.solving() && !kept_.empty() && plot_key == kept_key_ && curves == kept_curves_ &&
+        (!frozen_ || (g.t0 == frozen_t0_ && g.t1 == frozen_t1_))) {
+        if (!frozen_) frozen_ = true, frozen_t0_ = g.t0, frozen_t1_ = g.t1;
+        kept_.replay(*dl);
+        dl->PushClipRect(ImVec2(x0, top), ImVec2(x1, bottom), true);
+        playhead_line();
+        dl->PopClipRect();
+        kept_legend_.replay(*dl);
+        scrub_button();
+        return;
+    }
+    frozen_ = false;
+    kept_.clear();
+    kept_legend_.clear();
+    if (keep) kept_.begin(*dl);
     dl->AddRectFilled(ImVec2(x0, top), ImVec2(x1, bottom), palette::kTrack, 4);
     if (!m.solved() || curves.empty()) {
         const char* msg = !m.error().empty() ? m.error().c_str() : "Choose joints to plot (Joints\xE2\x80\xA6)";
         dl->AddText(ImVec2(x0 + 12, top + 10), palette::kTextDim, msg);
+        kept_.clear();
         return;
     }
     // y range: all shown curves over the whole solve (stable while panning).
@@ -353,7 +394,6 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
     if (hi - lo < 1) lo -= 0.5, hi += 0.5;
     const double pad = (hi - lo) * 0.08;
     y0_ = lo - pad, y1_ = hi + pad;
-    const float ph = bottom - top;
     auto y_of = [&](double v) { return bottom - static_cast<float>((v - y0_) / (y1_ - y0_)) * ph; };
 
     // Grid and labels: degrees left of the plot, seconds under it.
@@ -391,8 +431,8 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
     if (in_s > g.t0) dl->AddRectFilled(ImVec2(x0, top), ImVec2(g.x_of(in_s), bottom), palette::rgba(10, 11, 13, 130));
     if (out_s < g.t1) dl->AddRectFilled(ImVec2(g.x_of(out_s), top), ImVec2(x1, bottom), palette::rgba(10, 11, 13, 130));
     // Playhead, with a dot on each curve at the shown frame.
-    const float px = std::round(g.x_of(transport.time_s())) + 0.5f;
-    dl->AddLine(ImVec2(px, top), ImVec2(px, bottom), palette::kPlayhead, 2);
+    if (keep) kept_.end(*dl);
+    const float px = playhead_line();
     // The frame shown at the playhead of a model (-1: none near it).
     auto frame_near = [&](const AngleModel& am) {
         const std::vector<double>& ts = am.times();
@@ -412,6 +452,7 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
     dl->PopClipRect();
 
     // Legend, top right: swatch, name, value at the playhead.
+    if (keep) kept_legend_.begin(*dl);
     float lw = 0;
     std::vector<std::string> texts;
     // "  12.34°" of a model's frame f (-1: no frame near the playhead).
@@ -466,14 +507,12 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
         dl->AddText(ImVec2(lx + 20, y), palette::kText, texts[i].c_str());
     }
 
-    // Scrub: press or drag in the plot.
-    ImGui::SetCursorScreenPos(ImVec2(x0, top));
-    ImGui::InvisibleButton("##curves-plot", ImVec2(std::max(1.0f, x1 - x0), std::max(1.0f, ph)));
-    scrubbing_ = ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left);
-    if (scrubbing_) {
-        const double t = std::clamp(g.time_at(ImGui::GetIO().MousePos.x), g.t0, g.t1);
-        transport.seek_frame(source.nearest_frame(t), source);
+    if (keep) {
+        kept_legend_.end(*dl);
+        kept_key_ = plot_key;
+        kept_curves_ = curves;
     }
+    scrub_button();
 }
 
 void CurvesPanel::draw(const LayoutRects::Rect& r, AngleModel* model, const MotionSource& source, Transport& transport,

@@ -19,6 +19,7 @@
 
 #include "editor/angle_model.hpp"
 #include "editor/conditioned_angles.hpp"
+#include "editor/damage.hpp"
 #include "editor/editor_app.hpp"
 #include "editor/export_panel.hpp"
 
@@ -71,6 +72,8 @@ public:
     double y_min() const { return y0_; }
     double y_max() const { return y1_; }
     bool scrubbing() const { return scrubbing_; }
+    /// The plot was drawn as last frame (a long take's new solve is under way).
+    bool kept() const { return frozen_; }
     /// The reference combo in the last frame, and where item i of its
     /// opened list is centred (y, window pixels): scripted tests click there.
     LayoutRects::Rect reference_combo() const { return ref_combo_; }
@@ -120,6 +123,13 @@ private:
     double y0_ = -90, y1_ = 90;
     bool scrubbing_ = false;
     SignalForm own_form_;
+    // The plot as last drawn (long takes), drawn again while a new solve
+    // runs: all but the playhead (kept_), then the legend.
+    DrawListSnapshot kept_, kept_legend_;
+    std::array<float, 4> kept_key_{};
+    std::vector<CurveKey> kept_curves_;
+    bool frozen_ = false;
+    double frozen_t0_ = 0, frozen_t1_ = 0;
     std::string legend_note_;  // the filtered curves' state, the legend's first line ("" none)
     ImU32 legend_note_colour_ = 0;
     char rom_path_[1024] = "rom.csv";

@@ -228,6 +228,55 @@ std::vector<PixelRect> DamageTracker::update(const ImDrawData& data, int width, 
     }
 }
 
+// ---- DrawListSnapshot -------------------------------------------------------------------
+
+void DrawListSnapshot::begin(const ImDrawList& list) {
+    parts_.clear();
+    start_idx_ = list.IdxBuffer.Size;
+}
+
+// The commands' index ranges are consecutive in IdxBuffer: each command's
+// part after start_idx_ is kept with the vertices it refers to.
+void DrawListSnapshot::end(const ImDrawList& list) {
+    parts_.clear();
+    for (const ImDrawCmd& cmd : list.CmdBuffer) {
+        if (cmd.UserCallback) continue;
+        const unsigned first = std::max(cmd.IdxOffset, static_cast<unsigned>(start_idx_));
+        const unsigned last = cmd.IdxOffset + cmd.ElemCount;
+        if (last <= first) continue;
+        Part p;
+        p.clip = cmd.ClipRect;
+        p.texture = cmd.TextureId;
+        unsigned lo = ~0u, hi = 0;
+        for (unsigned i = first; i < last; ++i) {
+            const unsigned v = cmd.VtxOffset + list.IdxBuffer[static_cast<int>(i)];
+            lo = std::min(lo, v), hi = std::max(hi, v);
+        }
+        p.vertices.assign(list.VtxBuffer.Data + lo, list.VtxBuffer.Data + hi + 1);
+        p.indices.reserve(last - first);
+        for (unsigned i = first; i < last; ++i)
+            p.indices.push_back(cmd.VtxOffset + list.IdxBuffer[static_cast<int>(i)] - lo);
+        parts_.push_back(std::move(p));
+    }
+}
+
+void DrawListSnapshot::replay(ImDrawList& list) const {
+    for (const Part& p : parts_) {
+        list.PushClipRect(ImVec2(p.clip.x, p.clip.y), ImVec2(p.clip.z, p.clip.w), false);
+        list.PushTextureID(p.texture);
+        list.PrimReserve(static_cast<int>(p.indices.size()), static_cast<int>(p.vertices.size()));
+        const unsigned base = list._VtxCurrentIdx;
+        std::copy(p.vertices.begin(), p.vertices.end(), list._VtxWritePtr);
+        for (std::size_t i = 0; i < p.indices.size(); ++i)
+            list._IdxWritePtr[i] = static_cast<ImDrawIdx>(base + p.indices[i]);
+        list._VtxWritePtr += p.vertices.size();
+        list._IdxWritePtr += p.indices.size();
+        list._VtxCurrentIdx += static_cast<unsigned>(p.vertices.size());
+        list.PopTextureID();
+        list.PopClipRect();
+    }
+}
+
 // ---- PartialRenderer ---------------------------------------------------------------------
 
 PartialRenderer::~PartialRenderer() {

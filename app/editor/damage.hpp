@@ -53,6 +53,34 @@ struct FramebufferImage {
 /// image must stay alive until the frame is rendered.
 void add_framebuffer_image(ImDrawList& list, const FramebufferImage& image);
 
+/// What a stretch of drawing added to a draw list, kept to be drawn again
+/// in a later frame exactly as it was (same vertices, textures and clip
+/// rectangles, so the damage tracker sees nothing changed there and that
+/// part of the window is not drawn again). The curves panel keeps its plot
+/// this way while a new solve is under way.
+class DrawListSnapshot {
+public:
+    /// Marks where the stretch starts (before drawing it into `list`).
+    void begin(const ImDrawList& list);
+    /// Keeps everything `list` got since begin().
+    void end(const ImDrawList& list);
+    /// Adds the kept stretch to `list` (the current clip rectangle and
+    /// texture are restored afterwards).
+    void replay(ImDrawList& list) const;
+    bool empty() const { return parts_.empty(); }
+    void clear() { parts_.clear(); }
+
+private:
+    struct Part {
+        ImVec4 clip;
+        ImTextureID texture = nullptr;
+        std::vector<ImDrawVert> vertices;
+        std::vector<unsigned> indices;  // into vertices
+    };
+    std::vector<Part> parts_;
+    int start_idx_ = 0;
+};
+
 /// A rectangle in window pixels (top-left origin), x0 <= x < x1.
 struct PixelRect {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;

@@ -183,11 +183,11 @@ bool EditorApp::edit(const std::function<void(EditSession&)>& change) {
 
 void EditorApp::edited() {
     source_->set_session(&session());
-    lanes_.reset();
+    lanes_dirty_ = true;
     sync_angles();  // this frame's curves already show the new range
     const int last = source_->frames() - 1;
     transport_.seek_frame(std::min(transport_.frame(), last), *source_);
-    if (viewport_) viewport_->invalidate();
+    if (viewport_) viewport_->edited();
     const History& h = session().history();
     if (h.done_count()) edit_message_ = h.done(h.done_count() - 1).label();
 }

@@ -304,12 +304,16 @@ private:
     bool quit_ = false, help_open_ = false, scrubbing_ = false, capture_on_quit_ = false;
     double view_t0_ = 0, view_t1_ = -1;  // the timeline's visible time range; t1 < 0: the whole take
     double fps_smoothed_ = 0;
-    std::unique_ptr<TimelineLanes> lanes_;  // null: to gather again
+    // Gathered again when lanes_dirty_; the arrays keep their capacity
+    // between edits (no fresh pages to fault in within the frame of an edit).
+    std::unique_ptr<TimelineLanes> lanes_ = std::make_unique<TimelineLanes>();
+    bool lanes_dirty_ = true;
+    const TimelineLanes& lanes();
     // Per SOURCE frame, gathered when the file opens; a clip's lanes are
     // copied from them segment by segment (flat loops, no virtual calls).
     std::vector<double> file_time_s_;
     std::vector<float> file_confidence_;
-    std::unique_ptr<TimelineLanes> build_lanes() const;
+    void build_lanes(TimelineLanes& l) const;
     std::shared_ptr<AngleModel> angles_;  // curves_panel.hpp, export_panel.hpp
     std::unique_ptr<CurvesPanel> curves_;
     std::unique_ptr<ConditionedAngles> conditioned_;

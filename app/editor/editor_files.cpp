@@ -136,7 +136,7 @@ void EditorApp::install(Loaded l) {
     sync_angles();
     transport_ = Transport{};
     view_t1_ = -1;
-    lanes_.reset();
+    lanes_dirty_ = true;
     {
         const MotionSource& f = source_->file();
         file_time_s_.resize(static_cast<std::size_t>(f.frames()));
@@ -192,12 +192,20 @@ void EditorApp::store_prefs() {
 // The clip's lanes from the file's per-frame arrays: each segment's frames
 // keep their recorded intervals, starting at the segment's clip time
 // (ClipSource::time_s), in one pass.
-std::unique_ptr<TimelineLanes> EditorApp::build_lanes() const {
-    auto l = std::make_unique<TimelineLanes>();
+const TimelineLanes& EditorApp::lanes() {
+    if (lanes_dirty_) build_lanes(*lanes_);
+    lanes_dirty_ = false;
+    return *lanes_;
+}
+
+void EditorApp::build_lanes(TimelineLanes& lanes) const {
+    TimelineLanes* l = &lanes;
     const Clip& c = source_->clip();
     const std::size_t n = static_cast<std::size_t>(c.frames());
     l->time_s.resize(n);
     l->confidence.resize(n);
+    l->run_starts.clear();
+    l->run_present.clear();
     std::size_t p = 0, tracked = 0;
     for (int i = 0; i < static_cast<int>(c.segments().size()); ++i) {
         const Segment& seg = c.segments()[static_cast<std::size_t>(i)];
@@ -215,7 +223,6 @@ std::unique_ptr<TimelineLanes> EditorApp::build_lanes() const {
         }
     }
     l->tracked_percent = n ? 100.0 * static_cast<double>(tracked) / static_cast<double>(n) : 0.0;
-    return l;
 }
 
 // ---- asking before unsaved changes are lost ------------------------------------

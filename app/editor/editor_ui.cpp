@@ -315,8 +315,7 @@ void EditorApp::draw_side_panel(const LayoutRects::Rect& r) {
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("The mean frame rate (Leap intervals vary)");
         info_row("Length", std::to_string(s.frames()) + " frames  \xC2\xB7  " + clock_text(s.duration_s()));
         if (s.is_hand()) {
-            if (!lanes_) lanes_ = build_lanes();
-            info_row("Tracked", fmt("%.1f %% of frames", lanes_->tracked_percent));
+            info_row("Tracked", fmt("%.1f %% of frames", lanes().tracked_percent));
         }
         // What the reader noticed, one line (the whole text on hover and in the status bar).
         if (!s.warnings().empty()) {
@@ -588,11 +587,11 @@ void EditorApp::draw_timeline(const LayoutRects::Rect& r) {
     dl->PushClipRect(ImVec2(g.x0, g.y0), ImVec2(g.x1, g.y1), true);
     draw_ruler(dl, g, font, ruler_h);
     draw_frame_ticks(dl, s, g, ruler_h);
-    if (!lanes_) lanes_ = build_lanes();  // once per edit
-    draw_presence_lane(dl, *lanes_, g, presence_y, lane_h);
+    const TimelineLanes& lanes_now = lanes();  // gathered once per edit
+    draw_presence_lane(dl, lanes_now, g, presence_y, lane_h);
     const float conf_y = presence_y + lane_h + gap;
     const float conf_h = std::max(4.0f, g.y1 - conf_y - 4);
-    if (s.is_hand()) draw_confidence_lane(dl, *lanes_, g, conf_y, conf_h);
+    if (s.is_hand()) draw_confidence_lane(dl, lanes_now, g, conf_y, conf_h);
     dl->PopClipRect();
     if (s.is_hand()) dl->AddText(ImVec2(origin.x, conf_y + (conf_h - font) * 0.5f), palette::kTextDim, "Confidence");
     draw_edit_overlay(dl, ruler_h);

@@ -252,7 +252,10 @@ void Viewport3D::draw(int frame, float width, float height) {
 
     const Camera& c = camera_;
     const Camera& d = drawn_.camera;
-    const bool same = drawn_.frame == frame && drawn_.width == target_.width() && drawn_.height == target_.height() &&
+    const int shown = source_.animation_frame(frame);
+    const int trail_first = options_.trail ? source_.animation_frame(source_.run_start(frame)) : -1;
+    const bool same = drawn_.frame >= 0 && drawn_.shown == shown && drawn_.trail_first == trail_first &&
+                      drawn_.width == target_.width() && drawn_.height == target_.height() &&
                       drawn_.grid_spacing == grid_spacing_ && drawn_.options == options_ &&
                       drawn_.ghost_path == ghost_path_ && drawn_.picked == picked_.name && c.target.x == d.target.x &&
                       c.target.y == d.target.y && c.target.z == d.target.z && c.azimuth_deg == d.azimuth_deg &&
@@ -265,8 +268,8 @@ void Viewport3D::draw(int frame, float width, float height) {
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target_.framebuffer());
         renderer_.draw(scene_of(frame), camera_, Viewport{0, 0, target_.width(), target_.height()}, dark_style());
         gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(prev_fbo));
-        drawn_ = {frame,    target_.width(), target_.height(), camera_,
-                  options_, grid_spacing_,   ghost_path_,      picked_.name};
+        drawn_ = {frame,   shown,    trail_first,   target_.width(), target_.height(),
+                  camera_, options_, grid_spacing_, ghost_path_,     picked_.name};
         ++draws_;
     }
 

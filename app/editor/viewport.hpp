@@ -130,8 +130,15 @@ public:
     ImTextureID texture_id() const {
         return reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(target_.texture()));
     }
-    /// The next draw() draws again (the frames behind the positions changed: an edit).
+    /// The next draw() draws again.
     void invalidate() { drawn_.frame = -1; }
+    /// The clip changed (an edit): the picture is drawn again unless it
+    /// shows the same source frame with the same trail start. A ghost (the
+    /// reference pose or a second file at the clip's time) may depend on the
+    /// clip: then it is always drawn again.
+    void edited() {
+        if (options_.ghost != GhostMode::None) invalidate();
+    }
     ViewOptions& options() { return options_; }
     /// The image's screen rectangle of the last draw (pixels, top-left origin).
     float x() const { return x_; }
@@ -153,8 +160,10 @@ private:
     std::string ghost_path_;
     PickedJoint picked_;
     // What the texture holds (to skip drawing the same picture again).
+    // frame: the clip position; the picture shows the file's animation
+    // frame `shown` (and a trail from animation frame `trail_first`).
     struct Drawn {
-        int frame = -1, width = 0, height = 0;
+        int frame = -1, shown = -1, trail_first = -1, width = 0, height = 0;
         render::Camera camera;
         ViewOptions options;
         double grid_spacing = 0;
