@@ -46,6 +46,13 @@ seeds_of() {
   esac
 }
 
+# With the kernel's autogroup scheduling (sched_autogroup_enabled) a nice
+# value only ranks threads within their session's group: a fuzz run started
+# from its own session (setsid, a new terminal) would otherwise take as much
+# CPU as all the builds of another session together. The group's own nice
+# value ranks the groups.
+if [ -w /proc/self/autogroup ]; then echo "${FUZZ_NICE:-19}" >/proc/self/autogroup 2>/dev/null || true; fi
+
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 new=0
