@@ -375,7 +375,7 @@ TEST_CASE(
     play(*app, "key R\n", 2);
     REQUIRE(frames_until(*app, [&] {
         return cp.recording() && cp.framed();
-    }));  // the live view framed the hand  // the live view framed the hand
+    }));  // the live view framed the hand
     // Orbit the live view: a left drag over it turns its camera, not the viewport's.
     const LayoutRects::Rect v = app->layout().viewport;
     auto at = [](float x, float y) { return std::to_string(x) + " " + std::to_string(y); };
@@ -396,7 +396,7 @@ TEST_CASE(
     play(*app, "", 1);
     REQUIRE(cp.curve_values().size() == 3);
     CHECK(cp.curve_times().size() >= before);
-    for (const auto& v : cp.curve_values()) CHECK(v.size() == cp.curve_times().size());
+    for (const auto& values : cp.curve_values()) CHECK(values.size() == cp.curve_times().size());
     const Take file = at_take_precision(read_leap_recording(kPinchJson));
     REQUIRE(
         frames_until(*app, [&] { return cp.stats().take_frames >= static_cast<std::int64_t>(file.frames.size()); }));
