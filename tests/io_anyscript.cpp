@@ -750,7 +750,7 @@ TEST_CASE("cli: anybody cut, and bad input exits 2 with located messages") {
         {{"convert", kPinch, bad_dir + "/out", "--to", "anybody", "--range", "5:5"}, "at least 2 frames"},
         {{"convert", kPinch, bad_dir + "/out", "--to", "anybody", "--range", "500:600"}, "range"},
         {{"convert", testutil::data("corpus/bvh/cmu_01_01_mb.bvh"), bad_dir + "/out", "--to", "anybody"},
-         "not the 27-node hand skeleton"},
+         "cannot be mapped onto the 27-node hand skeleton"},
         {{"convert", kPinch, bad_dir + "/out", "--to", "anyscript"}, "--to"},
     };
     for (auto& c : cases) {

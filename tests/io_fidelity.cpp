@@ -225,15 +225,16 @@ TEST_CASE("fidelity: info says which hands of a BVH have fingers, --hand on a BV
     };
     const std::vector<Case> cases = {
         {"rokoko_jesse_dance.bvh",
-         {"left hand (LeftHand) with 5 fingers", "right hand (RightHand) with 5 fingers", "body skeleton"}},
+         {"left hand (LeftHand) with 5 finger chains", "right hand (RightHand) with 5 finger chains", "body skeleton"}},
         {"mixamo_20tab_freebvh.bvh",
-         {"left hand (mixamorig:LeftHand) with 5 fingers", "right hand (mixamorig:RightHand) with 5 fingers"}},
-        {"pymo_walk.bvh", {"left hand (LeftHand) with 1 finger", "right hand (RightHand) with 1 finger"}},
-        {"cmu_01_01_mb.bvh", {"left hand (LeftHand) with 2 fingers", "right hand (RightHand)"}},
-        {"leapmotion_air_hand1.bvh", {"right hand (rHand) with 5 fingers"}},
-        {"odd_sl_shy_trailing_lines.bvh", {"left hand (lHand) with no fingers"}},
+         {"left hand (mixamorig:LeftHand) with 5 finger chains",
+          "right hand (mixamorig:RightHand) with 5 finger chains"}},
+        {"pymo_walk.bvh", {"left hand (LeftHand) with 1 finger chain", "right hand (RightHand) with 1 finger chain"}},
+        {"cmu_01_01_mb.bvh", {"left hand (LeftHand) with 2 finger chains", "right hand (RightHand)"}},
+        {"leapmotion_air_hand1.bvh", {"right hand (rHand) with 5 finger chains"}},
+        {"odd_sl_shy_trailing_lines.bvh", {"left hand (lHand) without fingers"}},
         {"odd_animutils_frametime_18digits.bvh",
-         {"right hand (R_hand_jnt) with 5 fingers", "left hand (L_hand_jnt) with 5 fingers"}},
+         {"right hand (R_hand_jnt) with 5 finger chains", "left hand (L_hand_jnt) with 5 finger chains"}},
     };
     for (const Case& c : cases) {
         auto r = run({testutil::exe(), "info", testutil::data(std::string("corpus/bvh/") + c.file)});
@@ -256,9 +257,11 @@ TEST_CASE("fidelity: info says which hands of a BVH have fingers, --hand on a BV
     r = run({testutil::exe(), "convert", dir + "/h.bvh", dir + "/l.csv", "--hand", "left"});
     CHECK(r.exit_code == 2);
     CHECK(r.err.find("--hand left: not the 27-node left hand skeleton") != std::string::npos);
-    r = run({testutil::exe(), "convert", testutil::data("corpus/bvh/rokoko_jesse_dance.bvh"), dir + "/b.csv", "--hand",
-             "left"});
+    // A body's hand without finger chains to map (io_bvh_hands.cpp maps the others).
+    r = run(
+        {testutil::exe(), "convert", testutil::data("corpus/bvh/cmu_01_01_mb.bvh"), dir + "/b.csv", "--hand", "left"});
     CHECK(r.exit_code == 2);
+    CHECK(r.err.find("cannot be mapped onto the 27-node hand skeleton") != std::string::npos);
     CHECK(!fs::exists(dir + "/b.csv"));
-    std::printf("--hand left on rokoko: %s", r.err.c_str());
+    std::printf("--hand left on cmu_01_01_mb: %s", r.err.c_str());
 }

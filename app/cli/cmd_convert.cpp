@@ -1,6 +1,7 @@
 #include "anybody/interpolation_files.hpp"
 #include "commands.hpp"
 #include "formats/bvh/bvh_export.hpp"
+#include "formats/bvh/bvh_hands.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/input.hpp"
 #include "signal_args.hpp"
@@ -170,10 +171,13 @@ std::optional<OutKind> out_kind_of(const ConvertArgs& a) {
 }
 
 // --to anybody: the interpolation files into the folder OUT.
+// `mapped`: a body BVH's hand as a store (bvh_hand_take), conditioned already.
 int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int last, std::optional<OpenedEdit>& edit,
-                       const std::optional<SignalOptions>& signals) {
+                       const std::optional<SignalOptions>& signals,
+                       std::shared_ptr<const FrameStore> mapped = nullptr) {
     InterpolationRequest q = interpolation_request(a.in, mode, a.reference_given, a.hand, a.fps, first, last, a.range);
-    q.signals = edit ? std::nullopt : signals;  // an edit's clip is conditioned already (run_convert)
+    q.signals = edit || mapped ? std::nullopt : signals;  // an edit's clip is conditioned already (run_convert)
+    q.store = std::move(mapped);
     q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
     q.on_note = [](const std::string& n) { std::fprintf(stderr, "%s\n", n.c_str()); };
     if (edit) {
@@ -190,6 +194,31 @@ int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int 
     std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(), set.frames,
                 set.reference.c_str(), a.out.c_str(), set.files.size());
     return 0;
+}
+
+// A body BVH (not the 27-node hand) whose hand is to be mapped onto the
+// 27-node hand (docs/bvh.md 4.7): with --hand, and by default for the outputs
+// that need the 27-node hand (AnyBody, .trc, .mot, .c3d, .take).
+bool maps_bvh_hand(const ConvertArgs& a, OutKind k, const Skeleton& skeleton) {
+    if (is_hand_skeleton(skeleton)) return false;
+    return a.hand_given || k == OutKind::Anybody || needs_uniform(k) || k == OutKind::Take;
+}
+
+// The mapped hand(s) of a body BVH as a store; notes printed. Throws InputError.
+std::shared_ptr<const FrameStore> bvh_hand_store(const ConvertArgs& a, const BvhReadResult& bvh) {
+    for (auto& w : bvh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    std::vector<HandType> sides;
+    if (a.hand == "both")
+        sides = {HandType::Right, HandType::Left};
+    else
+        sides = {a.hand == "left" ? HandType::Left : HandType::Right};
+    if (!a.hand_given)
+        std::fprintf(stderr, "note: --hand %s (the default) maps that hand of the body\n", a.hand.c_str());
+    try {
+        return FrameStore::from_take(bvh_hand_take(bvh.motion, sides, a.in));
+    } catch (const InputError& e) {
+        throw InputError(a.in, std::string("--hand ") + a.hand + ": " + e.message());
+    }
 }
 
 // A BVH input: its frames (throttle, range) to BVH, CSV or glTF.
@@ -505,6 +534,7 @@ void map_in_out(const FrameStore& s, std::int64_t t_in, std::int64_t t_out, Open
 // Over 100 lines: every output kind's option checks and its path (signals,
 // edits, uniform formats, both hands), in the order the errors name them.
 int run_convert(ConvertArgs a) {
+    std::optional<LoadedInput> loaded;  // the input, when read before its path was chosen
     const std::optional<OutKind> kind = out_kind_of(a);
     if (!kind) return 2;
     const OutKind out_kind = *kind;
@@ -572,6 +602,19 @@ int run_convert(ConvertArgs a) {
             return convert_frames(a, out_kind, in_out_part(*edit), {}, uopt, signals.has_value());
         }
     }
+    // A body BVH's hand mapped onto the 27-node hand: from here on a recording.
+    std::shared_ptr<const FrameStore> store;
+    if (!edit && !file_is_take(a.in) && sniff_input(read_head(a.in, 4096), a.in) == InputKind::Bvh) {
+        std::optional<LoadedInput> in = load_input(a.in);
+        if (in->kind == InputKind::Bvh && maps_bvh_hand(a, out_kind, in->bvh->motion.skeleton)) {
+            store = bvh_hand_store(a, *in->bvh);
+            if (signals) store = apply_signals(store, *signals);
+            if (out_kind == OutKind::Anybody)
+                return convert_to_anybody(a, *mode, first, last, edit, signals, std::move(store));
+        } else if (out_kind != OutKind::Anybody) {
+            loaded = std::move(in);
+        }
+    }
     if (out_kind == OutKind::Anybody) return convert_to_anybody(a, *mode, first, last, edit, signals);
     SolveOptions opt;
     opt.reference = *mode;
@@ -583,23 +626,24 @@ int run_convert(ConvertArgs a) {
     // into Frames); an edit gives its store and frame list; other inputs are
     // loaded as before.
     if (edit) {
-        std::shared_ptr<const FrameStore> store = edit->store;
+        store = edit->store;
         std::vector<int> frames = std::move(edit->clip_frames);
         opt.list_in = edit->in;
         opt.list_out = edit->out;
         edit.reset();  // the store and the frame list are all the export needs
         return convert_frames(a, out_kind, std::move(store), std::move(frames), opt, signals.has_value());
     }
-    std::shared_ptr<const FrameStore> store;
+    if (store) return convert_frames(a, out_kind, std::move(store), {}, opt, signals.has_value());
     if (file_is_take(a.in)) {
         store = read_frame_store(a.in);
     } else {
-        LoadedInput in = load_input(a.in);
+        LoadedInput in = loaded ? std::move(*loaded) : load_input(a.in);
         if (in.kind == InputKind::Bvh) {
             if (signals) {
                 print_error(
-                    "%s: --resample, --filter, --max-gap and .trc/.mot/.c3d output need a recording or take "
-                    "(a BVH holds angles, not the tracked hand)",
+                    "%s: --resample, --filter and --max-gap need a recording or take (a BVH holds angles, not "
+                    "the tracked hand; --hand left|right maps a body BVH's hand with finger joints onto the "
+                    "27-node hand)",
                     a.in.c_str());
                 return 2;
             }

@@ -1,10 +1,10 @@
 #include "commands.hpp"
+#include "formats/bvh/bvh_hands.hpp"
 #include "formats/input.hpp"
 #include "formats/take/take_file.hpp"
 #include "model/frame_store.hpp"
 
 #include "edit/edit_input.hpp"
-#include "render/animation.hpp"
 #include "solve/metacarpals.hpp"
 #include "solve/solver.hpp"
 #include "solve/track_cache.hpp"
@@ -19,72 +19,6 @@
 namespace rosemotion::app {
 
 namespace {
-
-std::string lower_base(const std::string& name) {
-    std::string s = name.substr(name.find(':') == std::string::npos ? 0 : name.find(':') + 1);
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-}
-
-// The finger (0 thumb .. 4 pinky) a joint name names, or -1.
-int finger_of(const std::string& l) {
-    if (l.find("thumb") != std::string::npos) return 0;
-    if (l.find("index") != std::string::npos) return 1;
-    if (l.find("middle") != std::string::npos || l.find("mid") != std::string::npos) return 2;
-    if (l.find("ring") != std::string::npos) return 3;
-    if (l.find("pinky") != std::string::npos || l.find("little") != std::string::npos ||
-        l.find("pinkie") != std::string::npos)
-        return 4;
-    return -1;
-}
-
-// What `info` says about the hands of a BVH skeleton (issue 13 item 5): the
-// 27-node hand, or each hand joint of a body ("LeftHand", "rHand",
-// "Bip01 L Hand", "hand_l", ...) with the fingers found under it.
-std::string describe_bvh_hands(const Skeleton& sk) {
-    for (HandType side : {HandType::Right, HandType::Left}) {
-        bool all = true;
-        for (const std::string& n : hand_node_names(side)) all = all && sk.find(n) >= 0;
-        if (all) return std::string(to_string(side)) + " (27-node hand skeleton)";
-    }
-    std::string out;
-    for (std::size_t h = 0; h < sk.joints.size(); ++h) {
-        const Joint& j = sk.joints[h];
-        const std::string l = lower_base(j.name);
-        if (j.end_site || l.find("hand") == std::string::npos || finger_of(l) >= 0 || l.ends_with("end") ||
-            l.ends_with("_nub"))
-            continue;
-        if (j.parent >= 0 &&
-            lower_base(sk.joints[static_cast<std::size_t>(j.parent)].name).find("hand") != std::string::npos)
-            continue;
-        bool fingers[5] = {false, false, false, false, false};
-        int joints = 0;
-        for (std::size_t k = h + 1; k < sk.joints.size(); ++k) {
-            int p = sk.joints[k].parent;
-            while (p >= 0 && p != static_cast<int>(h)) p = sk.joints[static_cast<std::size_t>(p)].parent;
-            if (p != static_cast<int>(h) || sk.joints[k].end_site) continue;
-            const int f = finger_of(lower_base(sk.joints[k].name));
-            if (f < 0) continue;
-            fingers[f] = true;
-            ++joints;
-        }
-        int n = 0;
-        for (bool b : fingers) n += b;
-        const int side = render::body_side_of(j.name);
-        out += std::string(out.empty() ? "" : "; ") +
-               (side < 0   ? "left"
-                : side > 0 ? "right"
-                           : "a") +
-               " hand (" + j.name + ") with " +
-               (n == 0 ? "no fingers"
-                       : std::to_string(n) + (n == 1 ? " finger, " : " fingers, ") + std::to_string(joints) +
-                             (joints == 1 ? " finger joint" : " finger joints"));
-    }
-    if (out.empty()) return "none (not a hand skeleton)";
-    return out +
-           " (a body skeleton, not the 27-node hand: angle tables give its own joints; --hand cannot "
-           "select a hand of it)";
-}
 
 // An edit (.rmedit): the header, the source's hash state, then (when the
 // source is there and unchanged) the replayed edit. A missing or changed

@@ -134,6 +134,8 @@ InterpolationSet make_interpolation_files(const InterpolationRequest& q) {
     if (q.on_note)
         for (auto& w : solved.info.warnings) q.on_note("note: " + w);
     h.reference = to_string(q.reference);
+    // A body BVH's hand mapped onto the 27-node hand (formats/bvh/bvh_hands.hpp).
+    if (solved.info.format.rfind("BVH body skeleton", 0) == 0) h.notes.push_back(solved.info.format);
     add_solve_notes(h, r.track.arm_estimated, q.arm, solved.info.bases_reconstructed, r.track.carpals_estimated);
     InterpolationSet set;
     set.files = format_or_input_error(q.in, angles_of(r, q.arm), r.skeleton, h);

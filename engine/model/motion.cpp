@@ -1,6 +1,31 @@
 #include "model/motion.hpp"
 
+#include <cctype>
+
 namespace rosemotion {
+
+int joint_name_side(const std::string& name) {
+    std::string base = name.substr(name.find(':') == std::string::npos ? 0 : name.find(':') + 1);
+    std::string l = base;
+    for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (l.find("left") != std::string::npos) return -1;
+    if (l.find("right") != std::string::npos) return 1;
+    // A one-letter word between separators, anywhere in the name: L_ / _L /
+    // .L / l_ prefixes and suffixes and 3ds Max Biped's "Bip01 L " / "Bip01_L_".
+    std::size_t start = 0;
+    for (std::size_t i = 0; i <= l.size(); ++i) {
+        const bool sep = i == l.size() || l[i] == '_' || l[i] == ' ' || l[i] == '.' || l[i] == '-';
+        if (!sep) continue;
+        if (i - start == 1 && (l[start] == 'l' || l[start] == 'r')) return l[start] == 'l' ? -1 : 1;
+        start = i + 1;
+    }
+    // camelCase prefix: "lShldr", "LHipJoint", "rForeArm".
+    if (base.size() >= 2 && std::isupper(static_cast<unsigned char>(base[1]))) {
+        if (base[0] == 'l' || base[0] == 'L') return -1;
+        if (base[0] == 'r' || base[0] == 'R') return 1;
+    }
+    return 0;
+}
 
 const char* to_string(Channel c) {
     static const char* names[] = {"Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};

@@ -63,6 +63,13 @@ struct JointPose {
 /// files this project writes carry OFFSET 0 there, so every reader agrees).
 void forward_kinematics(const Motion& motion, int f, std::vector<JointPose>& out);
 
+/// Body side of a joint from its name alone: -1 left, +1 right, 0
+/// centre/unknown. Knows "Left" / "Right" anywhere, one-letter words "L"/"R"
+/// between '_', ' ', '.', '-' ("L_hip", "hip_l", "hip.L", "Bip01_L_Thigh",
+/// "Bip01 R Hand") and camelCase prefixes ("lShldr", "RHipJoint");
+/// case-insensitive; a "namespace:" prefix is ignored.
+int joint_name_side(const std::string& name);
+
 /// Rest pose (all channels zero, offsets only).
 void rest_pose(const Skeleton& skeleton, std::vector<JointPose>& out);
 

@@ -270,27 +270,7 @@ PartColor finger_part_of(const std::string& lname) {
 
 // Body side from a joint name (docs/README.md, renders): "Left...", "lShldr",
 // "L_hip", "l_hip", "hip_L", "hip.L", "Bip01_L_Thigh", "Bip01 R Hand", ...
-int body_side_of(const std::string& name) {
-    std::string base = name.substr(name.find(':') == std::string::npos ? 0 : name.find(':') + 1);
-    std::string l = lower(base);
-    if (l.find("left") != std::string::npos) return -1;
-    if (l.find("right") != std::string::npos) return 1;
-    // A one-letter word between separators, anywhere in the name: L_ / _L /
-    // .L / l_ prefixes and suffixes and 3ds Max Biped's "Bip01 L " / "Bip01_L_".
-    std::size_t start = 0;
-    for (std::size_t i = 0; i <= l.size(); ++i) {
-        const bool sep = i == l.size() || l[i] == '_' || l[i] == ' ' || l[i] == '.' || l[i] == '-';
-        if (!sep) continue;
-        if (i - start == 1 && (l[start] == 'l' || l[start] == 'r')) return l[start] == 'l' ? -1 : 1;
-        start = i + 1;
-    }
-    // camelCase prefix: "lShldr", "LHipJoint", "rForeArm".
-    if (base.size() >= 2 && std::isupper(static_cast<unsigned char>(base[1]))) {
-        if (base[0] == 'l' || base[0] == 'L') return -1;
-        if (base[0] == 'r' || base[0] == 'R') return 1;
-    }
-    return 0;
-}
+int body_side_of(const std::string& name) { return joint_name_side(name); }
 
 Animation Animation::from_motion(Motion motion) {
     Animation a;
