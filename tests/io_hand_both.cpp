@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 using namespace rosemotion;
@@ -82,7 +83,66 @@ TEST_CASE("hand both: one CSV of both hands, rows absent where a hand is missing
     // Outputs that hold one hand say so instead of writing one.
     auto any = testutil::run({x, "convert", path, dir + "/both-any", "--to", "anybody", "--hand", "both"});
     CHECK(any.exit_code == 2);
-    CHECK(any.err.find("rosemotion: error: --hand both: only CSV, BVH and glTF output") == 0);
+    CHECK(any.err.find("rosemotion: error: --hand both: AnyBody interpolation files hold one hand") == 0);
+    CHECK(!std::filesystem::exists(dir + "/both-any"));
+}
+
+TEST_CASE("hand both: the default for a two-hand take where the output holds both, one hand for AnyBody and .mot") {
+    const std::string dir = testutil::scratch_dir("hand-both-default");
+    const std::string path = testutil::write_two_hand_take(dir);
+    const std::string x = testutil::exe();
+    const char* note = "note: the recording holds both hands: both are written";
+    // CSV, BVH and glTF without --hand: the files --hand both writes, byte for byte.
+    for (const char* ext : {".csv", ".bvh", ".glb"}) {
+        const std::string def = dir + "/default" + ext, both = dir + "/both" + ext, right = dir + "/right" + ext;
+        const auto d = testutil::run({x, "convert", path, def});
+        REQUIRE_MESSAGE(d.exit_code == 0, d.err);
+        CHECK(d.err.find(note) != std::string::npos);
+        REQUIRE(testutil::run({x, "convert", path, both, "--hand", "both"}).exit_code == 0);
+        const auto r = testutil::run({x, "convert", path, right, "--hand", "right"});
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.find(note) == std::string::npos);
+        std::printf("default %s: %zu bytes (= --hand both: %s; --hand right: %zu bytes)\n", ext, read_file(def).size(),
+                    read_file(def) == read_file(both) ? "yes" : "no", read_file(right).size());
+        CHECK(read_file(def) == read_file(both));
+        CHECK(read_file(def) != read_file(right));
+    }
+    // TRC and C3D: both hands' markers by default, one with --hand.
+    for (const char* ext : {".trc", ".c3d"}) {
+        const std::string def = dir + "/default" + ext, right = dir + "/right" + ext, left = dir + "/left" + ext;
+        const auto d = testutil::run({x, "convert", path, def});
+        REQUIRE_MESSAGE(d.exit_code == 0, d.err);
+        CHECK(d.err.find(note) != std::string::npos);
+        CHECK(d.out.find("54 markers") != std::string::npos);
+        const auto r = testutil::run({x, "convert", path, right, "--hand", "right"});
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.out.find("27 markers") != std::string::npos);
+        const auto l = testutil::run({x, "convert", path, left, "--hand", "left"});
+        REQUIRE(l.exit_code == 0);
+        CHECK(l.out.find("27 markers") != std::string::npos);
+        std::printf("%s: default %s; --hand right %s", ext, d.out.c_str(), r.out.c_str());
+    }
+    const std::string trc = read_file(dir + "/default.trc");
+    const std::string header = trc.substr(0, trc.find("\n\n"));
+    CHECK(header.find("\tRightLeap_Root\t") != std::string::npos);  // marker names unique over both hands
+    CHECK(header.find("\tLeftLeap_Root\t") != std::string::npos);
+    CHECK(header.find("\tLeftHandIndex2\t") != std::string::npos);
+    CHECK(read_file(dir + "/left.trc").find("\tLeftHandIndex2\t") != std::string::npos);
+    CHECK(read_file(dir + "/right.trc").find("LeftHand") == std::string::npos);
+    // .mot and AnyBody hold one hand: the right one by default, and --hand both is refused with the reason.
+    const auto mot = testutil::run({x, "convert", path, dir + "/d.mot"});
+    REQUIRE(mot.exit_code == 0);
+    CHECK(mot.out.find("(right hand") != std::string::npos);
+    CHECK(mot.err.find(note) == std::string::npos);
+    const auto mot2 = testutil::run({x, "convert", path, dir + "/b.mot", "--hand", "both"});
+    CHECK(mot2.exit_code == 2);
+    CHECK(mot2.err.find("rosemotion: error: --hand both: an OpenSim .mot holds one hand") == 0);
+    CHECK(!std::filesystem::exists(dir + "/b.mot"));
+    const auto any = testutil::run({x, "convert", path, dir + "/any", "--to", "anybody"});
+    REQUIRE(any.exit_code == 0);
+    CHECK(any.err.find(note) == std::string::npos);
+    CHECK(read_file(dir + "/any/Finger2.any").find("RightHandIndex2") != std::string::npos);
+    std::printf(".mot default: %s--hand both to .mot: %s", mot.out.c_str(), mot2.err.c_str());
 }
 
 TEST_CASE("hand both: one BVH hierarchy, FK of each hand is its tracked hand, a missing hand holds its last pose") {

@@ -63,6 +63,7 @@ struct ConvertArgs {
     double fps = 0;
     bool reference_given = false;  // --reference on the command line (the default differs for --to anybody)
     bool hand_given = false;       // --hand on the command line (an edit's own setting is the default)
+    bool hand_from_edit = false;   // --hand not given: the edit's own setting
     // glTF
     bool skeleton_only = false;
     double unit_scale = 0;  // metres per input length unit; 0: Leap mm, or the BVH guess
@@ -146,6 +147,24 @@ void check_bvh_hand(const ConvertArgs& a, const Skeleton& skeleton) {
 }
 
 enum class OutKind { Bvh, Csv, Anybody, Gltf, Trc, Mot, C3d, Take };
+
+// The outputs that hold both hands (issue 13 item 4): for them `--hand both`
+// is the default where the recording holds two hands. AnyBody files and
+// OpenSim .mot hold one hand (one arm of the AnyBody hand model and of the
+// ARMS model).
+bool holds_both_hands(OutKind k) {
+    return k == OutKind::Csv || k == OutKind::Bvh || k == OutKind::Gltf || k == OutKind::Trc || k == OutKind::C3d;
+}
+
+// No --hand (nor an edit's setting) and both sides in the cache: both hands,
+// said in a note.
+bool default_both(const ConvertArgs& a, OutKind k, const TrackCache& cache) {
+    if (a.hand_given || a.hand_from_edit || !holds_both_hands(k)) return false;
+    if (cache.rows(HandType::Right) == 0 || cache.rows(HandType::Left) == 0) return false;
+    std::fprintf(stderr,
+                 "note: the recording holds both hands: both are written (--hand right or --hand left for one)\n");
+    return true;
+}
 
 // The formats that need uniform time (resampled at the median rate by default).
 bool needs_uniform(OutKind k) { return k == OutKind::Trc || k == OutKind::Mot || k == OutKind::C3d; }
@@ -278,12 +297,14 @@ int convert_uniform(const ConvertArgs& a, OutKind out_kind, const std::shared_pt
             a.out.c_str(), mot_coordinates().size());
         return 0;
     }
+    // One hand as --hand says, or both (--hand both, or no --hand and a
+    // recording with two hands: the ones that are there).
     std::vector<HandType> sides;
-    if (out_kind == OutKind::Trc) {
-        sides.push_back(opt.hand);
-    } else {
+    if (a.hand == "both" || default_both(a, out_kind, *cache)) {
         for (HandType s : {HandType::Right, HandType::Left})
             if (cache->rows(s) > 0) sides.push_back(s);
+    } else {
+        sides.push_back(opt.hand);
     }
     for (HandType s : sides)
         if (cache->rows(s) == 0) throw InputError(a.in, std::string("no frame has a ") + to_string(s) + " hand");
@@ -443,7 +464,7 @@ int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const
     auto cache = TrackCache::build(store);
     if (frames.empty()) frames = all_source_frames(store->frames());
     store.reset();  // the cache holds what the solve and the exporters need
-    if (a.hand == "both") return convert_both(a, out_kind, *cache, frames, opt);
+    if (a.hand == "both" || default_both(a, out_kind, *cache)) return convert_both(a, out_kind, *cache, frames, opt);
     SolveResult r = solve(*cache, frames, opt);
     // Frames in the exported part: the in/out positions of an edit's clip.
     const std::size_t source_frames = static_cast<std::size_t>(
@@ -557,15 +578,20 @@ int run_convert(ConvertArgs a) {
         edit = open_edit_input(a.in);
         for (auto& w : edit->file->warnings()) std::fprintf(stderr, "%s\n", w.c_str());
         const EditSettings& s = edit->session().state().settings;
-        if (!a.hand_given) a.hand = s.hand == HandType::Left ? "left" : "right";
+        if (!a.hand_given) {
+            a.hand = s.hand == HandType::Left ? "left" : "right";
+            a.hand_from_edit = true;
+        }
         if (!a.reference_given && !(out_kind == OutKind::Anybody && s.reference == ReferenceMode::FirstFrame))
             a.reference = to_string(s.reference);
     }
-    // --hand both: one CSV of both hands; the other outputs hold one hand yet.
-    if (a.hand == "both" && out_kind != OutKind::Csv && out_kind != OutKind::Bvh && out_kind != OutKind::Gltf) {
-        print_error(
-            "--hand both: only CSV, BVH and glTF output hold both hands yet; AnyBody and OpenSim/C3D files are "
-            "written for --hand right or --hand left");
+    // --hand both: CSV, BVH, glTF, .trc and .c3d hold both hands; AnyBody and .mot one.
+    // (A .take keeps every hand of its frames.)
+    if (a.hand == "both" && (out_kind == OutKind::Anybody || out_kind == OutKind::Mot)) {
+        print_error("--hand both: %s; use --hand right or --hand left",
+                    out_kind == OutKind::Anybody
+                        ? "AnyBody interpolation files hold one hand (the AnyBody hand model is one arm)"
+                        : "an OpenSim .mot holds one hand (the coordinates of the ARMS wrist and hand model, one arm)");
         return 2;
     }
     if (out_kind == OutKind::Anybody && !a.reference_given && !edit) a.reference = "anybody-horizontal";
@@ -696,8 +722,10 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
         ->check(CLI::IsMember({"none", "identity"}))
         ->capture_default_str();
     auto* hand = cmd->add_option("--hand", a->hand,
-                                 "which hand to solve (an edit: its own setting by default); both: CSV output only, "
-                                 "both hands in one table")
+                                 "which hand to solve; by default both where the recording holds two hands and the "
+                                 "output can hold them (CSV, BVH, glTF, .trc, .c3d), else right (an edit: its own "
+                                 "setting); AnyBody and .mot hold one hand. A body BVH: the hand mapped onto the "
+                                 "27-node hand")
                      ->check(CLI::IsMember({"right", "left", "both"}))
                      ->capture_default_str();
     cmd->add_flag("--skeleton-only", a->skeleton_only,

@@ -61,7 +61,14 @@ std::string format_trc(const MarkerTable& t, const std::string& file_name) {
     append(s, "%.6f\t", t.rate_hz);
     s += "1\t" + std::to_string(t.frames) + "\n";
     s += "Frame#\tTime";
-    for (const std::string& l : t.labels) s += "\t" + l + "\t\t";
+    // Marker names are unique: with both hands each root is named after its
+    // side (RightLeap_Root, LeftLeap_Root), as in the two-hand CSV.
+    for (std::size_t i = 0; i < t.labels.size(); ++i) {
+        const std::string& l = t.labels[i];
+        const bool root = l == "Leap_Root" && t.sides.size() > 1;
+        s +=
+            "\t" + (root ? std::string(t.sides[i / kHandNodes] == HandType::Left ? "Left" : "Right") : "") + l + "\t\t";
+    }
     s += "\n\t";
     for (int m = 1; m <= t.markers(); ++m) {
         const std::string i = std::to_string(m);
