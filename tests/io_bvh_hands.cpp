@@ -284,6 +284,17 @@ TEST_CASE("bvh hands: a hand that cannot be mapped is a clear error, never an ig
             CHECK(r.err.find(c.what) != std::string::npos);
             CHECK(!std::filesystem::exists(path));
         }
+    // anybody run --from maps the hand the same way (dry run: nothing runs).
+    const std::string main = dir + "/Main.any";
+    write_file_atomic(main, "Main = {};\n");
+    auto run = testutil::run({testutil::exe(), "anybody", "run", "--main", main, "--from",
+                              corpus("mixamo_20tab_freebvh.bvh"), "--hand", "left", "--dry-run"});
+    CHECK(run.err.find("rosemotion: error") == std::string::npos);
+    run = testutil::run({testutil::exe(), "anybody", "run", "--main", main, "--from", corpus("cmu_01_01_mb.bvh"),
+                         "--hand", "left", "--dry-run"});
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("the left hand (LeftHand) cannot be mapped onto the 27-node hand skeleton") !=
+          std::string::npos);
     // AnyBody of a body without --hand: the right hand, said in a note.
     const auto r = testutil::run(
         {testutil::exe(), "convert", corpus("mixamo_20tab_freebvh.bvh"), dir + "/default", "--to", "anybody"});

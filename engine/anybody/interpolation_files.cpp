@@ -1,5 +1,7 @@
 #include "anybody/interpolation_files.hpp"
 
+#include "formats/bvh/bvh_hands.hpp"
+#include "formats/gltf/gltf.hpp"
 #include "formats/input.hpp"
 #include "formats/take/take_file.hpp"
 
@@ -118,12 +120,18 @@ InterpolationSet make_interpolation_files(const InterpolationRequest& q) {
     if (!store && file_is_take(q.in)) store = read_take_file_store(q.in);
     if (!store) {
         LoadedInput in = load_input(q.in);
-        if (in.kind == InputKind::Bvh) {
+        if (in.kind == InputKind::Bvh && is_hand_skeleton(in.bvh->motion.skeleton)) {
             if (q.signals)
                 throw InputError(q.in, "--resample, --filter and --max-gap need a recording or take (not a BVH)");
             return bvh_interpolation_files(q, *in.bvh, h);
         }
-        store = FrameStore::from_take(std::move(*in.take));
+        if (in.kind == InputKind::Bvh) {  // a body: its hand mapped onto the 27-node hand (docs/bvh.md 4.7)
+            for (auto& w : in.bvh->warnings)
+                if (q.on_note) q.on_note("warning: " + w);
+            store = FrameStore::from_take(bvh_hand_take(in.bvh->motion, {q.hand}, q.in));
+        } else {
+            store = FrameStore::from_take(std::move(*in.take));
+        }
     }
     if (q.signals) {  // docs/signals.md 5: a recording or take, conditioned (not an edit's clip)
         if (q.store) throw InputError(q.in, "--resample, --filter and --max-gap are not available for an edit yet");
