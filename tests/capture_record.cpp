@@ -119,6 +119,60 @@ TEST_CASE("record: --duration is take time, a replay ends with its file and equa
     CHECK(loop_event);
 }
 
+TEST_CASE(
+    "record: a take recorded from a replay of a recording without carpal positions says its carpals are estimated") {
+    // docs/skeleton.md 6.2: the reader estimates the carpal bases of grab
+    // (formatVersion 1); the replayed frames carry the flag per hand, the
+    // recorder's take keeps it in its hand records, and the take reader,
+    // info and every export say so, as for convert of the recording.
+    const std::string dir = testutil::scratch_dir("record-carpals");
+    const std::string grab = testutil::data("corpus/leap/grab.json.lz");
+    auto r = testutil::run({testutil::exe(), "record", "--source", "replay:" + grab, "--out", dir + "/g.take",
+                            "--as-fast-as-possible", "--quiet"});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    const TakeFileContents c = read_take_file(dir + "/g.take");
+    CHECK(c.take.info.carpals_estimated);
+    CHECK_FALSE(c.metadata.carpals_estimated);  // the records say it, not the metadata
+    int flagged = 0, hands = 0;
+    for (const Frame& f : c.take.frames)
+        for (const Hand& h : f.hands) {
+            flagged += h.carpals_estimated;
+            ++hands;
+        }
+    CHECK(flagged == hands);
+    const auto info_take = testutil::run({testutil::exe(), "info", dir + "/g.take"});
+    const auto info_rec = testutil::run({testutil::exe(), "info", grab});
+    auto line = [](const std::string& out) {
+        const auto at = out.find("metacarpals:");
+        return at == std::string::npos ? std::string() : out.substr(at, out.find('\n', at) - at);
+    };
+    std::printf("recording: %s\ntake:      %s\n", line(info_rec.out).c_str(), line(info_take.out).c_str());
+    CHECK(line(info_take.out).rfind("metacarpals: estimated", 0) == 0);
+    CHECK(line(info_take.out) == line(info_rec.out));  // the same estimate, the same figures
+    // The exports of the take carry the note as those of the recording do.
+    REQUIRE(testutil::run({testutil::exe(), "convert", dir + "/g.take", dir + "/g.csv"}).exit_code == 0);
+    CHECK(read_file(dir + "/g.csv").find("estimated from the tracked phalanges") != std::string::npos);
+    REQUIRE(testutil::run({testutil::exe(), "convert", dir + "/g.take", dir + "/ab", "--to", "anybody"}).exit_code ==
+            0);
+    REQUIRE(testutil::run({testutil::exe(), "convert", grab, dir + "/ab-rec", "--to", "anybody"}).exit_code == 0);
+    auto mc = [](const std::string& any) {
+        const auto at = any.find("Finger2MCLength = DesignVar(");
+        return at == std::string::npos ? 0.0 : std::stod(any.substr(at + 28));
+    };
+    const double take_mc = mc(read_file(dir + "/ab/FingerLength.any")),
+                 rec_mc = mc(read_file(dir + "/ab-rec/FingerLength.any"));
+    std::printf("Finger2MCLength: take %.6f m, recording %.6f m\n", take_mc, rec_mc);
+    CHECK(take_mc > 0.05);
+    CHECK(std::fabs(take_mc - rec_mc) < 1e-6);  // float32 positions of the take
+    CHECK(read_file(dir + "/ab/FingerLength.any").find("estimated") != std::string::npos);
+    // A replay of a recording with carpal positions is not flagged.
+    r = testutil::run({testutil::exe(), "record", "--source", "replay:" + kPinch, "--out", dir + "/p.take",
+                       "--as-fast-as-possible", "--quiet"});
+    REQUIRE(r.exit_code == 0);
+    CHECK_FALSE(read_take_file(dir + "/p.take").take.info.carpals_estimated);
+    CHECK(line(testutil::run({testutil::exe(), "info", dir + "/p.take"}).out) == "metacarpals: from the recording");
+}
+
 TEST_CASE("record: a paced replay never runs ahead of its timestamps") {
     std::string dir = testutil::scratch_dir("record-paced");
     auto r = testutil::run({testutil::exe(), "record", "--source", "replay:" + kPinch, "--out", dir + "/p.take",

@@ -12,6 +12,8 @@
 #include "solve/solver.hpp"
 #include "util/io_util.hpp"
 
+#include "model/hand_record.hpp"
+
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
@@ -139,6 +141,14 @@ TEST_CASE("fidelity bases: frame-by-frame parsing (live) rebuilds the same bases
         bool had_bases = true;
         if (!parse_v6_frame_json(j.dump(), f, had_bases, nullptr, &history)) continue;
         CHECK_FALSE(had_bases);
+        // No carpal positions either: each live hand says its carpal bases
+        // are estimated, and a take's record keeps that (docs/skeleton.md 6.2).
+        for (const Hand& h : f.hands) {
+            CHECK(h.carpals_estimated);
+            TakeHandRecord rec;
+            encode_hand(h, rec);
+            CHECK(decode_hand(rec).carpals_estimated);
+        }
         live->push(f);
         ++frames;
     }

@@ -237,25 +237,36 @@ TEST_CASE("fidelity metacarpals: recordings with carpal positions give bit-equal
 }
 
 TEST_CASE("fidelity metacarpals: a take saved from such a recording keeps saying its bases are estimated") {
+    // The metadata (the editor's "save in/out as take") or the hand records
+    // (a take recorded from a replay or a live stream: the reader marks each
+    // hand it estimated) say so; either is enough.
     const Take grab = read_leap_recording(testutil::data("corpus/leap/grab.json.lz"));
+    for (const Frame& f : grab.frames)
+        for (const Hand& h : f.hands) REQUIRE(h.carpals_estimated);
     const std::string dir = testutil::scratch_dir("mc-take");
-    for (bool estimated : {true, false}) {
-        const std::string path = dir + (estimated ? "/estimated.take" : "/plain.take");
-        {
-            TakeMetadata meta;
-            meta.source = "test";
-            meta.carpals_estimated = estimated;  // what the editor's "save in/out as take" sets from its source
-            TakeWriter w(path, meta);
-            for (const Frame& f : grab.frames) w.append(f);
-            w.close(TakeEnd{"test", 0, 0, static_cast<std::int64_t>(grab.frames.size()), 0, 0, ""});
+    for (bool in_meta : {true, false})
+        for (bool in_records : {true, false}) {
+            const bool estimated = in_meta || in_records;
+            const std::string path = dir + "/" + (in_meta ? "m" : "") + (in_records ? "r" : "") + ".take";
+            {
+                TakeMetadata meta;
+                meta.source = "test";
+                meta.carpals_estimated = in_meta;
+                TakeWriter w(path, meta);
+                for (Frame f : grab.frames) {
+                    for (Hand& h : f.hands) h.carpals_estimated = in_records;
+                    w.append(f);
+                }
+                w.close(TakeEnd{"test", 0, 0, static_cast<std::int64_t>(grab.frames.size()), 0, 0, ""});
+            }
+            CAPTURE(path);
+            const Take back = read_take_file(path).take;
+            CHECK(back.info.carpals_estimated == estimated);
+            int warned = 0;
+            for (const std::string& w : back.info.warnings) warned += w == kCarpalsEstimatedNote;
+            CHECK(warned == (estimated ? 1 : 0));  // once, whoever says it
+            const auto store = read_frame_store(path);
+            CHECK(store->info().carpals_estimated == estimated);
+            CHECK(angles_of(solve(back, SolveOptions{})).carpals_estimated == estimated);
         }
-        const Take back = read_take_file(path).take;
-        CHECK(back.info.carpals_estimated == estimated);
-        bool warned = false;
-        for (const std::string& w : back.info.warnings) warned = warned || w == kCarpalsEstimatedNote;
-        CHECK(warned == estimated);
-        const auto store = read_frame_store(path);
-        CHECK(store->info().carpals_estimated == estimated);
-        CHECK(angles_of(solve(back, SolveOptions{})).carpals_estimated == estimated);
-    }
 }

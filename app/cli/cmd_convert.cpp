@@ -335,6 +335,7 @@ int convert_to_take(const ConvertArgs& a, const FrameStore& store) {
     meta.device = store.info().device.empty() ? store.info().format : store.info().device;
     meta.nominal_rate_hz = store.info().declared_frame_rate;
     meta.writer = "rosemotion " ROSEMOTION_VERSION;
+    meta.carpals_estimated = store.info().carpals_estimated;  // docs/skeleton.md 6.2
     const std::string tmp = a.out + ".partial-" + std::to_string(::getpid());
     TakeWriterOptions wo;
     wo.overwrite = true;

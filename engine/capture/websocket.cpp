@@ -238,6 +238,13 @@ private:
             warned_bases_ = true;
             emit("ws: frames carry no bone bases (old protocol): reconstructed from joint positions");
         }
+        if (!warned_carpals_)
+            for (const Hand& h : f.hands)
+                if (h.carpals_estimated) {  // the take records it per hand (docs/skeleton.md 6.2)
+                    warned_carpals_ = true;
+                    emit("ws: frames carry no carpal positions: metacarpal bases estimated from the phalanges");
+                    break;
+                }
         queue_.push_back(std::move(f));
     }
 
@@ -334,7 +341,8 @@ private:
     };
     lws_sorted_usec_list_t timeout_sul_{};
     Timer reconnect_timer_{{}, this};
-    bool closing_ = false, reconnect_due_ = false, connected_ = false, header_seen_ = false, warned_bases_ = false;
+    bool closing_ = false, reconnect_due_ = false, connected_ = false, header_seen_ = false, warned_bases_ = false,
+         warned_carpals_ = false;
     int backoff_ms_ = 0, close_code_ = 0;
     std::string message_, last_problem_, device_;
     std::deque<std::string> outgoing_;

@@ -65,6 +65,11 @@ struct Hand {
     bool has_fingers = true;  ///< false: the source gave no digits for this hand ("no fingers")
     bool has_arm = false;     ///< false: `arm` is meaningless (pre-2.1 services)
     bool filled = false;      ///< made by gap filling (docs/signals.md 4), not measured
+    /// The index..pinky metacarpal bases were estimated from the phalanges
+    /// (no carpal positions in the source; docs/skeleton.md 6.2). A take
+    /// keeps it per hand record, so a replay or live stream of such frames
+    /// gives a take that says so.
+    bool carpals_estimated = false;
     Arm arm;
 };
 

@@ -34,7 +34,8 @@ bool encode_hand(const Hand& h, TakeHandRecord& r) {
     std::memset(&r, 0, sizeof r);
     r.id = h.id;
     r.type = static_cast<std::uint8_t>(h.type);
-    r.flags = static_cast<std::uint8_t>((h.has_fingers ? 1 : 0) | (h.has_arm ? 2 : 0) | (h.filled ? 8 : 0));
+    r.flags = static_cast<std::uint8_t>((h.has_fingers ? 1 : 0) | (h.has_arm ? 2 : 0) | (h.filled ? 8 : 0) |
+                                        (h.carpals_estimated ? 16 : 0));
     r.confidence = static_cast<float>(h.confidence);
     r.pinch_strength = static_cast<float>(h.pinch_strength);
     r.grab_strength = static_cast<float>(h.grab_strength);
@@ -72,6 +73,7 @@ Hand decode_hand(const TakeHandRecord& r) {
     h.has_fingers = (r.flags & 1) != 0;
     h.has_arm = (r.flags & 2) != 0;
     h.filled = (r.flags & 8) != 0;
+    h.carpals_estimated = (r.flags & 16) != 0;
     h.confidence = r.confidence;
     h.pinch_strength = r.pinch_strength;
     h.grab_strength = r.grab_strength;

@@ -37,7 +37,8 @@ struct TakeHandRecord {
     std::int64_t id;
     std::uint8_t type;      ///< HandType
     std::uint8_t flags;     ///< bit 0 has_fingers, bit 1 has_arm, bit 2 bones not contiguous,
-                            ///< bit 3 filled (gap filling, docs/signals.md 4)
+                            ///< bit 3 filled (gap filling, docs/signals.md 4),
+                            ///< bit 4 carpal bases estimated (docs/skeleton.md 6.2)
     std::uint8_t extended;  ///< bit f: digit f extended
     std::uint8_t reserved;
     std::uint32_t mirrored;  ///< bit f*4+b (bones), bit 20 (arm): x axis negated after the rotation

@@ -245,7 +245,10 @@ bool convert_frame(const json& f, Frame& out, ConvertStats& stats) {
             // bases above were rebuilt before, so they do not depend on it.
             Mat3 pb = palm_basis(h);
             for (int fi = 1; fi < 5; ++fi) h.digits[fi].bones[0].basis = pb;
-            if (!estimate_carpal_bases(h)) stats.any_carp_unestimated = true;
+            if (estimate_carpal_bases(h))
+                h.carpals_estimated = true;  // kept per hand record in a take (recorder, replay)
+            else
+                stats.any_carp_unestimated = true;
         }
         if (!h.has_arm) stats.any_arm_missing = true;
         kept.push_back(h);

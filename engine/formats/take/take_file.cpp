@@ -386,8 +386,14 @@ std::size_t resync(std::string_view b, std::size_t from) {
 // else what is inconsistent; the payload is checked whole before the first
 // frame is given, and the count against the payload before anything else (a
 // frame takes at least sizeof(TakeFrameRecord) bytes).
+// What the hand records of a take say about the whole take.
+struct RecordFacts {
+    bool arm_missing = false;        ///< some hand has fingers but no arm data
+    bool carpals_estimated = false;  ///< some hand's carpal bases were estimated (flag bit 4)
+};
+
 template <class Sink>
-std::string parse_frames(const char* p, std::size_t n, std::uint32_t count, bool& arm_missing, Sink&& sink) {
+std::string parse_frames(const char* p, std::size_t n, std::uint32_t count, RecordFacts& facts, Sink&& sink) {
     const std::size_t most = n / sizeof(TakeFrameRecord);
     if (count > most)
         return "declares " + std::to_string(count) + " frames but its " + std::to_string(n) +
@@ -418,7 +424,8 @@ std::string parse_frames(const char* p, std::size_t n, std::uint32_t count, bool
         for (int i = 0; i < hands_here; ++i) {
             std::memcpy(&hands[i], p + at, sizeof(TakeHandRecord));
             at += sizeof(TakeHandRecord);
-            arm_missing = arm_missing || ((hands[i].flags & 1) && !(hands[i].flags & 2));
+            facts.arm_missing = facts.arm_missing || ((hands[i].flags & 1) && !(hands[i].flags & 2));
+            facts.carpals_estimated = facts.carpals_estimated || (hands[i].flags & 16) != 0;
         }
         sink(h, hands);
     }
@@ -493,8 +500,8 @@ std::uint16_t parse_take_header(std::string_view b, const std::string& name, Tak
 
 // What the reader found, for the user: format, source, device, and warnings
 // for recovered damage, dropped frames or hands and estimated arms.
-// `arm_missing`: some hand has fingers but no arm data.
-void describe_take(TakeFileContents& c, std::uint16_t version, const std::string& name, bool arm_missing) {
+// `facts`: what the hand records say (estimated arms, estimated carpal bases).
+void describe_take(TakeFileContents& c, std::uint16_t version, const std::string& name, const RecordFacts& facts) {
     const TakeRecovery& rec = c.recovery;
     TakeInfo& info = c.take.info;
     info.format = "rosemotion take (format version " + std::to_string(version) + ")";
@@ -516,11 +523,13 @@ void describe_take(TakeFileContents& c, std::uint16_t version, const std::string
     if (c.end && c.end->hands_dropped > 0)
         info.warnings.push_back(std::to_string(c.end->hands_dropped) + " hands beyond " +
                                 std::to_string(kTakeMaxHands) + " per frame were not recorded");
-    if (c.metadata.carpals_estimated) {
+    // The metadata (a take saved by the editor) or the records (a take
+    // recorded from a replay or a live stream of such frames) say so.
+    if (c.metadata.carpals_estimated || facts.carpals_estimated) {
         info.carpals_estimated = true;
         info.warnings.push_back(kCarpalsEstimatedNote);
     }
-    if (arm_missing) {
+    if (facts.arm_missing) {
         info.arm_estimated = true;
         info.warnings.push_back("no arm data in some frames: the arm is estimated there (docs/skeleton.md 6.1)");
     }
@@ -531,7 +540,7 @@ void describe_take(TakeFileContents& c, std::uint16_t version, const std::string
 TakeFileContents parse_take(std::string_view b, const std::string& name, FrameStore::Builder* store,
                             const std::function<void(std::size_t)>& consumed = {}) {
     TakeFileContents c;
-    bool arm_missing = false;
+    RecordFacts facts;
     TakeRecovery& rec = c.recovery;
     rec.file_bytes = static_cast<std::int64_t>(b.size());
     std::uint32_t meta_size = 0;
@@ -576,13 +585,12 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
             // but a file this reader must not guess about.
             std::string bad;
             if (store)
-                bad = parse_frames(p, h.size, h.count, arm_missing,
+                bad = parse_frames(p, h.size, h.count, facts,
                                    [&](const TakeFrameRecord& fr, const TakeHandRecord* hr) { store->add(fr, hr); });
             else
-                bad = parse_frames(p, h.size, h.count, arm_missing,
-                                   [&](const TakeFrameRecord& fr, const TakeHandRecord* hr) {
-                                       c.take.frames.push_back(decode_frame(fr, hr));
-                                   });
+                bad = parse_frames(p, h.size, h.count, facts, [&](const TakeFrameRecord& fr, const TakeHandRecord* hr) {
+                    c.take.frames.push_back(decode_frame(fr, hr));
+                });
             if (!bad.empty()) throw InputError(name, "frames chunk at " + at(pos) + " " + bad);
             rec.frames += h.count;
         } else if (ok && h.type == static_cast<std::uint16_t>(TakeChunkType::Events)) {
@@ -636,7 +644,7 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
         if (consumed) consumed(pos);
     }
 
-    describe_take(c, version, name, arm_missing);
+    describe_take(c, version, name, facts);
     return c;
 }
 
