@@ -121,9 +121,12 @@ TEST_CASE("take: a real recording round-trips at storage precision, under 1.2 KB
         CHECK(c.recovery.closed);
         CHECK(c.recovery.problems.empty());
         CHECK(c.recovery.bad_chunks == 0);
-        // Only what the frames themselves say (no arm in the older files).
-        CHECK(c.take.info.warnings.size() == (src.info.arm_estimated ? 1u : 0u));
+        // Only what the frames themselves say (no arm and no carpal positions
+        // in the older files: their hand records say so).
+        CHECK(c.take.info.warnings.size() ==
+              (src.info.arm_estimated ? 1u : 0u) + (src.info.carpals_estimated ? 1u : 0u));
         CHECK(c.take.info.arm_estimated == src.info.arm_estimated);
+        CHECK(c.take.info.carpals_estimated == src.info.carpals_estimated);
         REQUIRE(c.take.frames.size() == src.frames.size());
         // Exactly what at_take_precision gives...
         check_same_frames(c.take.frames, at_take_precision(src).frames);
