@@ -301,3 +301,85 @@ TEST_CASE("bvh hands: a hand that cannot be mapped is a clear error, never an ig
     CHECK(r.exit_code == 0);
     CHECK(r.err.find("note: --hand right (the default) maps that hand of the body") != std::string::npos);
 }
+
+TEST_CASE("bvh hands: names of the common rigs, and a tip joint with an end site beyond it") {
+    // Names: side and digit as the mapping reads them.
+    CHECK(bvh_hand_side_of("Bip01 L Hand") == -1);
+    CHECK(bvh_hand_side_of("hand_l") == -1);
+    CHECK(bvh_hand_side_of("mixamorig:RightHand") == 1);
+    CHECK(bvh_hand_side_of("L_hand_jnt") == -1);
+    CHECK(bvh_hand_side_of("rhand") == 1);
+    CHECK(bvh_hand_side_of("lHand") == -1);
+    CHECK(bvh_digit_of("Bip01 L Finger0") == 0);
+    CHECK(bvh_digit_of("Bip01_L_Finger12") == 1);
+    CHECK(bvh_digit_of("Bip01 R Finger4Nub") == 4);
+    CHECK(bvh_digit_of("LeftInHandIndex") == 1);
+    CHECK(bvh_digit_of("R_ring_mid_jnt") == 3);
+    CHECK(bvh_digit_of("R_index_mid_jnt") == 1);
+    CHECK(bvh_digit_of("mixamorig:LeftHandMiddle2") == 2);
+    CHECK(bvh_digit_of("pinky_01_l") == 4);
+    CHECK(bvh_digit_of("LeftFirstMC") == 0);
+    CHECK(bvh_digit_of("RightFifthPP") == 4);
+    CHECK(bvh_digit_of("LeftFingerBase") == -1);
+    CHECK(bvh_digit_of("LeftForeArm") == -1);
+    // Mixamo's full rig has LeftHandIndex4 (the tip) as a joint with an End
+    // Site beyond it. Made from the corpus file by turning each left-hand
+    // End Site into such a joint (no channels: the frames are unchanged):
+    // the mapped joints must be the same.
+    const BvhReadResult bvh = read_bvh(corpus("mixamo_20tab_freebvh.bvh"));
+    Motion m = bvh.motion;
+    const int hand = m.skeleton.find("mixamorig:LeftHand");
+    REQUIRE(hand >= 0);
+    Skeleton sk;
+    std::vector<int> index_of(m.skeleton.joints.size(), -1);
+    int turned = 0;
+    for (std::size_t j = 0; j < m.skeleton.joints.size(); ++j) {
+        Joint jt = m.skeleton.joints[j];
+        if (jt.parent >= 0) jt.parent = index_of[static_cast<std::size_t>(jt.parent)];
+        const bool left_tip =
+            jt.end_site &&
+            bvh_digit_of(m.skeleton.joints[static_cast<std::size_t>(m.skeleton.joints[j].parent)].name) >= 0 &&
+            m.skeleton.joints[static_cast<std::size_t>(m.skeleton.joints[j].parent)].name.find("Left") !=
+                std::string::npos;
+        if (left_tip) {
+            const std::string parent = sk.joints[static_cast<std::size_t>(jt.parent)].name;
+            jt.end_site = false;
+            jt.name = parent.substr(0, parent.size() - 1) + "4";
+            ++turned;
+        }
+        index_of[j] = static_cast<int>(sk.joints.size());
+        sk.joints.push_back(jt);
+        if (left_tip) {
+            Joint beyond;
+            beyond.parent = index_of[j];
+            beyond.end_site = true;
+            beyond.offset = jt.offset * 0.5;
+            sk.joints.push_back(beyond);
+        }
+    }
+    CHECK(turned == 5);
+    name_end_sites(sk);
+    sk.assign_channel_indices();
+    REQUIRE(sk.channel_count() == m.skeleton.channel_count());
+    m.skeleton = sk;
+    for (const BvhHandChains& c : find_bvh_hands(m.skeleton))
+        if (c.side < 0) {
+            CHECK(c.chain[1].size() == 4);  // Index1..4: the end site beyond the tip left out
+            CHECK(c.chain[0].size() == 4);
+            CHECK_FALSE(c.has_metacarpal(1));
+        }
+    const Take a = bvh_hand_take(bvh.motion, {HandType::Left}, "orig");
+    const Take b = bvh_hand_take(m, {HandType::Left}, "tip joints");
+    REQUIRE(a.frames.size() == b.frames.size());
+    double worst = 0;
+    for (std::size_t f = 0; f < a.frames.size(); ++f)
+        for (int d = 0; d < 5; ++d)
+            for (int k = 0; k < 4; ++k) {
+                const Bone& x = a.frames[f].hands[0].digits[d].bones[k];
+                const Bone& y = b.frames[f].hands[0].digits[d].bones[k];
+                worst = std::max({worst, norm(x.prev_joint - y.prev_joint), norm(x.next_joint - y.next_joint)});
+            }
+    std::printf("mixamo with LeftHand*4 tip joints and end sites beyond: max joint difference %.3g mm\n", worst);
+    CHECK(worst == 0);
+    CHECK(b.info.carpals_estimated);
+}

@@ -188,6 +188,24 @@ std::vector<BvhHandChains> find_bvh_hands(const Skeleton& sk) {
             for (int p : c.chain[d])
                 reach = std::max(reach, norm(rest[static_cast<std::size_t>(p)].position - rest[h].position));
         }
+        // A rig whose tip is a joint with an end site beyond it (Mixamo's
+        // LeftHandIndex1..4 + End Site) gives 5 points from the knuckle,
+        // not from the carpal base: a knuckle lies far from the wrist (more
+        // than 2.5 proximal phalanges; a carpal base of Rokoko 0.6, of the
+        // Maya rig 1.7), so there the point beyond the tip is dropped, the
+        // thumb's too.
+        bool beyond_tip = false;
+        for (int d = 1; d < 5; ++d) {
+            std::vector<int>& ch = c.chain[d];
+            if (ch.size() < 5) continue;
+            const Vec3 p0 = rest[static_cast<std::size_t>(ch[ch.size() - 5])].position;
+            const Vec3 p1 = rest[static_cast<std::size_t>(ch[ch.size() - 4])].position;
+            if (norm(p0 - rest[h].position) > 2.5 * norm(p1 - p0)) {
+                ch.pop_back();
+                beyond_tip = true;
+            }
+        }
+        if (beyond_tip && c.chain[0].size() >= 5) c.chain[0].pop_back();
         // A hub: two finger chains that start at the same point.
         for (int d1 = 1; d1 < 5; ++d1)
             for (int d2 = d1 + 1; d2 < 5; ++d2)
