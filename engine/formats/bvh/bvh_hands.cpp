@@ -41,6 +41,20 @@ bool descends_from(const Skeleton& sk, int j, int ancestor) {
     return false;
 }
 
+// One past the last joint of each joint's subtree: joints come in
+// parent-before-child (file, depth-first) order, so a subtree is the range
+// [j, end[j]) and the searches below stay within it (a file with many hand
+// joints costs no more than its size times its depth).
+std::vector<std::size_t> subtree_ends(const Skeleton& sk) {
+    std::vector<std::size_t> end(sk.joints.size());
+    for (std::size_t j = sk.joints.size(); j-- > 0;) {
+        end[j] = std::max(end[j], j + 1);
+        const int p = sk.joints[j].parent;
+        if (p >= 0) end[static_cast<std::size_t>(p)] = std::max(end[static_cast<std::size_t>(p)], end[j]);
+    }
+    return end;
+}
+
 int depth_of(const Skeleton& sk, int j) {
     int d = 0;
     for (int p = sk.joints[static_cast<std::size_t>(j)].parent; p >= 0;
@@ -52,9 +66,10 @@ int depth_of(const Skeleton& sk, int j) {
 // The chain of digit `d` under hand `h`: from its deepest joint up to the
 // first joint that is not of the digit, then the deepest joint's end site;
 // points that coincide with the previous one (rest pose) dropped.
-std::vector<int> digit_chain(const Skeleton& sk, int h, int d, const std::vector<JointPose>& rest) {
+std::vector<int> digit_chain(const Skeleton& sk, int h, int d, const std::vector<JointPose>& rest,
+                             const std::vector<std::size_t>& end) {
     int deepest = -1, best = -1;
-    for (std::size_t k = static_cast<std::size_t>(h) + 1; k < sk.joints.size(); ++k) {
+    for (std::size_t k = static_cast<std::size_t>(h) + 1; k < end[static_cast<std::size_t>(h)]; ++k) {
         const Joint& j = sk.joints[k];
         if (j.end_site || bvh_digit_of(j.name) != d || !descends_from(sk, static_cast<int>(k), h)) continue;
         const int dep = depth_of(sk, static_cast<int>(k));
@@ -67,7 +82,7 @@ std::vector<int> digit_chain(const Skeleton& sk, int h, int d, const std::vector
          j = sk.joints[static_cast<std::size_t>(j)].parent)
         chain.push_back(j);
     std::reverse(chain.begin(), chain.end());
-    for (std::size_t k = static_cast<std::size_t>(deepest) + 1; k < sk.joints.size(); ++k)
+    for (std::size_t k = static_cast<std::size_t>(deepest) + 1; k < end[static_cast<std::size_t>(deepest)]; ++k)
         if (sk.joints[k].parent == deepest && sk.joints[k].end_site) {
             chain.push_back(static_cast<int>(k));
             break;
@@ -163,6 +178,7 @@ std::vector<BvhHandChains> find_bvh_hands(const Skeleton& sk) {
     if (sk.joints.empty()) return out;
     std::vector<JointPose> rest;
     rest_pose(sk, rest);
+    const std::vector<std::size_t> end = subtree_ends(sk);
     for (std::size_t h = 0; h < sk.joints.size(); ++h) {
         const Joint& j = sk.joints[h];
         if (j.end_site || !is_hand_name(lower_base(j.name))) continue;
@@ -174,7 +190,7 @@ std::vector<BvhHandChains> find_bvh_hands(const Skeleton& sk) {
         c.name = j.name;
         c.side = bvh_hand_side_of(j.name);
         bool seen[5] = {false, false, false, false, false};
-        for (std::size_t k = h + 1; k < sk.joints.size(); ++k) {
+        for (std::size_t k = h + 1; k < end[h]; ++k) {
             if (sk.joints[k].end_site || !descends_from(sk, static_cast<int>(k), static_cast<int>(h))) continue;
             const int d = bvh_digit_of(sk.joints[k].name);
             if (d < 0) continue;
@@ -184,7 +200,7 @@ std::vector<BvhHandChains> find_bvh_hands(const Skeleton& sk) {
         double reach = 0;
         for (int d = 0; d < 5; ++d) {
             c.digits += seen[d];
-            if (seen[d]) c.chain[d] = digit_chain(sk, static_cast<int>(h), d, rest);
+            if (seen[d]) c.chain[d] = digit_chain(sk, static_cast<int>(h), d, rest, end);
             for (int p : c.chain[d])
                 reach = std::max(reach, norm(rest[static_cast<std::size_t>(p)].position - rest[h].position));
         }
@@ -236,7 +252,10 @@ std::string describe_bvh_hands(const Skeleton& sk) {
     }
     std::string out;
     bool any_mappable = false;
-    for (const BvhHandChains& c : find_bvh_hands(sk)) {
+    const std::vector<BvhHandChains> hands = find_bvh_hands(sk);
+    constexpr std::size_t kListed = 8;  // a line, not a listing of a pathological file
+    for (std::size_t i = 0; i < hands.size() && i < kListed; ++i) {
+        const BvhHandChains& c = hands[i];
         out += std::string(out.empty() ? "" : "; ") +
                (c.side < 0   ? "left"
                 : c.side > 0 ? "right"
@@ -269,6 +288,7 @@ std::string describe_bvh_hands(const Skeleton& sk) {
             out += ": cannot be mapped onto the 27-node hand, " + c.unmappable;
         }
     }
+    if (hands.size() > kListed) out += "; and " + std::to_string(hands.size() - kListed) + " more hand joints";
     if (out.empty()) return "none (not a hand skeleton, no hand joint)";
     return out + (any_mappable ? " (a body skeleton; without --hand, angle tables give its own joints)"
                                : " (a body skeleton: angle tables give its own joints)");
