@@ -254,6 +254,36 @@ TEST_CASE("bvh hands: convert --hand to CSV and AnyBody gives finger flexion in 
     }
 }
 
+TEST_CASE("bvh hands: a moving hand (Leap's hello-world BVH) flexes within the anatomical range") {
+    // The one corpus BVH with moving fingers that maps: frame 1 is its rest
+    // pose (every channel 0), frame 2 a glitch of the file (rIndex1 -150 and
+    // -168 degrees, back to 35 and -8 in frame 3), the rest a smooth motion.
+    const std::string dir = testutil::scratch_dir("bvh-hands-moving");
+    const std::string csv = dir + "/hw.csv";
+    const auto r = testutil::run(
+        {testutil::exe(), "convert", corpus("odd_leapmotion_hello_world_frames_mismatch.bvh"), csv, "--hand", "right"});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    const auto table = read_csv(csv);
+    double lo = 1e9, hi = -1e9, frame2 = 0, pip_max = 0;
+    for (const auto& [joint, rows] : table) {
+        if (!is_finger_joint(joint) || joint.find("Thumb") != std::string::npos || joint.back() == '1') continue;
+        REQUIRE(rows.size() == 83);
+        frame2 = std::max(frame2, std::fabs(rows[1][0]));
+        for (std::size_t f = 2; f < rows.size(); ++f) {
+            lo = std::min(lo, rows[f][0]);
+            hi = std::max(hi, rows[f][0]);
+            if (joint.back() == '3') pip_max = std::max(pip_max, -rows[f][0]);
+        }
+    }
+    std::printf(
+        "hello world --hand right, frames 3-83: finger MCP/PIP/DIP flexion %.1f .. %.1f deg (PIP up to %.1f); "
+        "frame 2 (the file's glitch): up to %.1f deg\n",
+        lo, hi, pip_max, frame2);
+    CHECK(lo >= -120);
+    CHECK(hi <= 45);
+    CHECK(pip_max > 30);  // the fingers do flex in this take
+}
+
 TEST_CASE("bvh hands: a hand that cannot be mapped is a clear error, never an ignored option") {
     const std::string dir = testutil::scratch_dir("bvh-hands-errors");
     struct Case {
