@@ -154,6 +154,8 @@ TEST_CASE("fidelity bases: frame-by-frame parsing (live) rebuilds the same bases
     }
     auto whole = TrackCache::build(batch);
     REQUIRE(live->frames() == whole->frames());
+    CHECK(live->carpals_estimated);  // as the batch reader's cache
+    CHECK(whole->carpals_estimated);
     int rows = 0, same = 0;
     for (HandType side : {HandType::Right, HandType::Left}) {
         REQUIRE(live->rows(side) == whole->rows(side));

@@ -168,6 +168,8 @@ void TrackCache::push(const Frame& frame) {
         for (const Hand& h : frame.hands)
             if (h.type == side && h.has_fingers) {
                 add_row(side, h);
+                // A live stream without carpal positions (docs/skeleton.md 6.2).
+                carpals_estimated = carpals_estimated || h.carpals_estimated;
                 break;
             }
 }
