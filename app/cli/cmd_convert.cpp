@@ -727,8 +727,7 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
                                  "output can hold them (CSV, BVH, glTF, .trc, .c3d), else right (an edit: its own "
                                  "setting); AnyBody and .mot hold one hand. A body BVH: the hand mapped onto the "
                                  "27-node hand")
-                     ->check(CLI::IsMember({"right", "left", "both"}))
-                     ->capture_default_str();
+                     ->check(CLI::IsMember({"right", "left", "both"}));  // the default depends on the input
     cmd->add_flag("--skeleton-only", a->skeleton_only,
                   "glTF: joints and animation only, without the generated skinned "
                   "tube mesh (one tapered capsule per bone)");
