@@ -284,6 +284,29 @@ TEST_CASE("bvh hands: a moving hand (Leap's hello-world BVH) flexes within the a
     CHECK(pip_max > 30);  // the fingers do flex in this take
 }
 
+TEST_CASE("bvh hands: both hands of a body, by --hand both and by default where the output holds both") {
+    const std::string dir = testutil::scratch_dir("bvh-hands-both");
+    const std::string rokoko = corpus("rokoko_jesse_dance.bvh");
+    const auto r = testutil::run({testutil::exe(), "convert", rokoko, dir + "/both.csv", "--hand", "both"});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    const auto table = read_csv(dir + "/both.csv");
+    CHECK(table.count("RightHandIndex2") == 1);
+    CHECK(table.count("LeftHandIndex2") == 1);
+    CHECK(table.at("LeftHandIndex2").size() == 1007);
+    // Without --hand: a CSV of the body is the body's own joints; a .trc holds both mapped hands.
+    const auto own = testutil::run({testutil::exe(), "convert", rokoko, dir + "/own.csv"});
+    REQUIRE(own.exit_code == 0);
+    CHECK(read_csv(dir + "/own.csv").count("LeftInHandIndex") == 1);
+    const auto trc = testutil::run({testutil::exe(), "convert", rokoko, dir + "/both.trc"});
+    REQUIRE_MESSAGE(trc.exit_code == 0, trc.err);
+    CHECK(trc.out.find("54 markers") != std::string::npos);
+    CHECK(trc.err.find("both hands of the body map onto the 27-node hand") != std::string::npos);
+    const auto one = testutil::run({testutil::exe(), "convert", rokoko, dir + "/left.trc", "--hand", "left"});
+    REQUIRE(one.exit_code == 0);
+    CHECK(one.out.find("27 markers") != std::string::npos);
+    std::printf("rokoko: --hand both CSV %zu joints; default .trc: %s", table.size(), trc.out.c_str());
+}
+
 TEST_CASE("bvh hands: a hand that cannot be mapped is a clear error, never an ignored option") {
     const std::string dir = testutil::scratch_dir("bvh-hands-errors");
     struct Case {

@@ -224,15 +224,28 @@ bool maps_bvh_hand(const ConvertArgs& a, OutKind k, const Skeleton& skeleton) {
 }
 
 // The mapped hand(s) of a body BVH as a store; notes printed. Throws InputError.
-std::shared_ptr<const FrameStore> bvh_hand_store(const ConvertArgs& a, const BvhReadResult& bvh) {
+// Without --hand: both hands for the outputs that hold them (.trc, .c3d,
+// .take) when both map, else the right one.
+std::shared_ptr<const FrameStore> bvh_hand_store(const ConvertArgs& a, const BvhReadResult& bvh, OutKind k) {
     for (auto& w : bvh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::vector<HandType> sides;
     if (a.hand == "both")
         sides = {HandType::Right, HandType::Left};
     else
         sides = {a.hand == "left" ? HandType::Left : HandType::Right};
-    if (!a.hand_given)
-        std::fprintf(stderr, "note: --hand %s (the default) maps that hand of the body\n", a.hand.c_str());
+    if (!a.hand_given) {
+        int mappable[2] = {0, 0};  // left, right
+        for (const BvhHandChains& c : find_bvh_hands(bvh.motion.skeleton))
+            if (c.unmappable.empty() && c.side != 0) mappable[c.side > 0 ? 1 : 0] = 1;
+        if ((holds_both_hands(k) || k == OutKind::Take) && mappable[0] && mappable[1]) {
+            sides = {HandType::Right, HandType::Left};
+            std::fprintf(stderr,
+                         "note: both hands of the body map onto the 27-node hand: both are written (--hand "
+                         "right or --hand left for one)\n");
+        } else {
+            std::fprintf(stderr, "note: --hand %s (the default) maps that hand of the body\n", a.hand.c_str());
+        }
+    }
     try {
         return FrameStore::from_take(bvh_hand_take(bvh.motion, sides, a.in));
     } catch (const InputError& e) {
@@ -634,7 +647,7 @@ int run_convert(ConvertArgs a) {
     if (!edit && !file_is_take(a.in) && sniff_input(read_head(a.in, 4096), a.in) == InputKind::Bvh) {
         std::optional<LoadedInput> in = load_input(a.in);
         if (in->kind == InputKind::Bvh && maps_bvh_hand(a, out_kind, in->bvh->motion.skeleton)) {
-            store = bvh_hand_store(a, *in->bvh);
+            store = bvh_hand_store(a, *in->bvh, out_kind);
             if (signals) store = apply_signals(store, *signals);
             if (out_kind == OutKind::Anybody)
                 return convert_to_anybody(a, *mode, first, last, edit, signals, std::move(store));
