@@ -1,6 +1,7 @@
 #include "anybody/interpolation_files.hpp"
 #include "commands.hpp"
 #include "formats/bvh/bvh_export.hpp"
+#include "formats/bvh/bvh_hands.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/input.hpp"
 #include "signal_args.hpp"
@@ -62,6 +63,7 @@ struct ConvertArgs {
     double fps = 0;
     bool reference_given = false;  // --reference on the command line (the default differs for --to anybody)
     bool hand_given = false;       // --hand on the command line (an edit's own setting is the default)
+    bool hand_from_edit = false;   // --hand not given: the edit's own setting
     // glTF
     bool skeleton_only = false;
     double unit_scale = 0;  // metres per input length unit; 0: Leap mm, or the BVH guess
@@ -146,6 +148,24 @@ void check_bvh_hand(const ConvertArgs& a, const Skeleton& skeleton) {
 
 enum class OutKind { Bvh, Csv, Anybody, Gltf, Trc, Mot, C3d, Take };
 
+// The outputs that hold both hands (issue 13 item 4): for them `--hand both`
+// is the default where the recording holds two hands. AnyBody files and
+// OpenSim .mot hold one hand (one arm of the AnyBody hand model and of the
+// ARMS model).
+bool holds_both_hands(OutKind k) {
+    return k == OutKind::Csv || k == OutKind::Bvh || k == OutKind::Gltf || k == OutKind::Trc || k == OutKind::C3d;
+}
+
+// No --hand (nor an edit's setting) and both sides in the cache: both hands,
+// said in a note.
+bool default_both(const ConvertArgs& a, OutKind k, const TrackCache& cache) {
+    if (a.hand_given || a.hand_from_edit || !holds_both_hands(k)) return false;
+    if (cache.rows(HandType::Right) == 0 || cache.rows(HandType::Left) == 0) return false;
+    std::fprintf(stderr,
+                 "note: the recording holds both hands: both are written (--hand right or --hand left for one)\n");
+    return true;
+}
+
 // The formats that need uniform time (resampled at the median rate by default).
 bool needs_uniform(OutKind k) { return k == OutKind::Trc || k == OutKind::Mot || k == OutKind::C3d; }
 
@@ -170,10 +190,13 @@ std::optional<OutKind> out_kind_of(const ConvertArgs& a) {
 }
 
 // --to anybody: the interpolation files into the folder OUT.
+// `mapped`: a body BVH's hand as a store (bvh_hand_take), conditioned already.
 int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int last, std::optional<OpenedEdit>& edit,
-                       const std::optional<SignalOptions>& signals) {
+                       const std::optional<SignalOptions>& signals,
+                       std::shared_ptr<const FrameStore> mapped = nullptr) {
     InterpolationRequest q = interpolation_request(a.in, mode, a.reference_given, a.hand, a.fps, first, last, a.range);
-    q.signals = edit ? std::nullopt : signals;  // an edit's clip is conditioned already (run_convert)
+    q.signals = edit || mapped ? std::nullopt : signals;  // an edit's clip is conditioned already (run_convert)
+    q.store = std::move(mapped);
     q.arm = a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured;
     q.on_note = [](const std::string& n) { std::fprintf(stderr, "%s\n", n.c_str()); };
     if (edit) {
@@ -190,6 +213,44 @@ int convert_to_anybody(const ConvertArgs& a, ReferenceMode mode, int first, int 
     std::printf("%s: %d frames (%s reference) -> %s/ (%zu AnyBody interpolation files)\n", a.in.c_str(), set.frames,
                 set.reference.c_str(), a.out.c_str(), set.files.size());
     return 0;
+}
+
+// A body BVH (not the 27-node hand) whose hand is to be mapped onto the
+// 27-node hand (docs/bvh.md 4.7): with --hand, and by default for the outputs
+// that need the 27-node hand (AnyBody, .trc, .mot, .c3d, .take).
+bool maps_bvh_hand(const ConvertArgs& a, OutKind k, const Skeleton& skeleton) {
+    if (is_hand_skeleton(skeleton)) return false;
+    return a.hand_given || k == OutKind::Anybody || needs_uniform(k) || k == OutKind::Take;
+}
+
+// The mapped hand(s) of a body BVH as a store; notes printed. Throws InputError.
+// Without --hand: both hands for the outputs that hold them (.trc, .c3d,
+// .take) when both map, else the right one.
+std::shared_ptr<const FrameStore> bvh_hand_store(const ConvertArgs& a, const BvhReadResult& bvh, OutKind k) {
+    for (auto& w : bvh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    std::vector<HandType> sides;
+    if (a.hand == "both")
+        sides = {HandType::Right, HandType::Left};
+    else
+        sides = {a.hand == "left" ? HandType::Left : HandType::Right};
+    if (!a.hand_given) {
+        int mappable[2] = {0, 0};  // left, right
+        for (const BvhHandChains& c : find_bvh_hands(bvh.motion.skeleton))
+            if (c.unmappable.empty() && c.side != 0) mappable[c.side > 0 ? 1 : 0] = 1;
+        if ((holds_both_hands(k) || k == OutKind::Take) && mappable[0] && mappable[1]) {
+            sides = {HandType::Right, HandType::Left};
+            std::fprintf(stderr,
+                         "note: both hands of the body map onto the 27-node hand: both are written (--hand "
+                         "right or --hand left for one)\n");
+        } else {
+            std::fprintf(stderr, "note: --hand %s (the default) maps that hand of the body\n", a.hand.c_str());
+        }
+    }
+    try {
+        return FrameStore::from_take(bvh_hand_take(bvh.motion, sides, a.in));
+    } catch (const InputError& e) {
+        throw InputError(a.in, std::string("--hand ") + a.hand + ": " + e.message());
+    }
 }
 
 // A BVH input: its frames (throttle, range) to BVH, CSV or glTF.
@@ -249,12 +310,14 @@ int convert_uniform(const ConvertArgs& a, OutKind out_kind, const std::shared_pt
             a.out.c_str(), mot_coordinates().size());
         return 0;
     }
+    // One hand as --hand says, or both (--hand both, or no --hand and a
+    // recording with two hands: the ones that are there).
     std::vector<HandType> sides;
-    if (out_kind == OutKind::Trc) {
-        sides.push_back(opt.hand);
-    } else {
+    if (a.hand == "both" || default_both(a, out_kind, *cache)) {
         for (HandType s : {HandType::Right, HandType::Left})
             if (cache->rows(s) > 0) sides.push_back(s);
+    } else {
+        sides.push_back(opt.hand);
     }
     for (HandType s : sides)
         if (cache->rows(s) == 0) throw InputError(a.in, std::string("no frame has a ") + to_string(s) + " hand");
@@ -285,6 +348,7 @@ int convert_to_take(const ConvertArgs& a, const FrameStore& store) {
     meta.device = store.info().device.empty() ? store.info().format : store.info().device;
     meta.nominal_rate_hz = store.info().declared_frame_rate;
     meta.writer = "rosemotion " ROSEMOTION_VERSION;
+    meta.carpals_estimated = store.info().carpals_estimated;  // docs/skeleton.md 6.2
     const std::string tmp = a.out + ".partial-" + std::to_string(::getpid());
     TakeWriterOptions wo;
     wo.overwrite = true;
@@ -414,7 +478,7 @@ int convert_frames(const ConvertArgs& a, OutKind out_kind, std::shared_ptr<const
     auto cache = TrackCache::build(store);
     if (frames.empty()) frames = all_source_frames(store->frames());
     store.reset();  // the cache holds what the solve and the exporters need
-    if (a.hand == "both") return convert_both(a, out_kind, *cache, frames, opt);
+    if (a.hand == "both" || default_both(a, out_kind, *cache)) return convert_both(a, out_kind, *cache, frames, opt);
     SolveResult r = solve(*cache, frames, opt);
     // Frames in the exported part: the in/out positions of an edit's clip.
     const std::size_t source_frames = static_cast<std::size_t>(
@@ -505,6 +569,7 @@ void map_in_out(const FrameStore& s, std::int64_t t_in, std::int64_t t_out, Open
 // Over 100 lines: every output kind's option checks and its path (signals,
 // edits, uniform formats, both hands), in the order the errors name them.
 int run_convert(ConvertArgs a) {
+    std::optional<LoadedInput> loaded;  // the input, when read before its path was chosen
     const std::optional<OutKind> kind = out_kind_of(a);
     if (!kind) return 2;
     const OutKind out_kind = *kind;
@@ -527,15 +592,20 @@ int run_convert(ConvertArgs a) {
         edit = open_edit_input(a.in);
         for (auto& w : edit->file->warnings()) std::fprintf(stderr, "%s\n", w.c_str());
         const EditSettings& s = edit->session().state().settings;
-        if (!a.hand_given) a.hand = s.hand == HandType::Left ? "left" : "right";
+        if (!a.hand_given) {
+            a.hand = s.hand == HandType::Left ? "left" : "right";
+            a.hand_from_edit = true;
+        }
         if (!a.reference_given && !(out_kind == OutKind::Anybody && s.reference == ReferenceMode::FirstFrame))
             a.reference = to_string(s.reference);
     }
-    // --hand both: one CSV of both hands; the other outputs hold one hand yet.
-    if (a.hand == "both" && out_kind != OutKind::Csv && out_kind != OutKind::Bvh && out_kind != OutKind::Gltf) {
-        print_error(
-            "--hand both: only CSV, BVH and glTF output hold both hands yet; AnyBody and OpenSim/C3D files are "
-            "written for --hand right or --hand left");
+    // --hand both: CSV, BVH, glTF, .trc and .c3d hold both hands; AnyBody and .mot one.
+    // (A .take keeps every hand of its frames.)
+    if (a.hand == "both" && (out_kind == OutKind::Anybody || out_kind == OutKind::Mot)) {
+        print_error("--hand both: %s; use --hand right or --hand left",
+                    out_kind == OutKind::Anybody
+                        ? "AnyBody interpolation files hold one hand (the AnyBody hand model is one arm)"
+                        : "an OpenSim .mot holds one hand (the coordinates of the ARMS wrist and hand model, one arm)");
         return 2;
     }
     if (out_kind == OutKind::Anybody && !a.reference_given && !edit) a.reference = "anybody-horizontal";
@@ -572,6 +642,19 @@ int run_convert(ConvertArgs a) {
             return convert_frames(a, out_kind, in_out_part(*edit), {}, uopt, signals.has_value());
         }
     }
+    // A body BVH's hand mapped onto the 27-node hand: from here on a recording.
+    std::shared_ptr<const FrameStore> store;
+    if (!edit && !file_is_take(a.in) && sniff_input(read_head(a.in, 4096), a.in) == InputKind::Bvh) {
+        std::optional<LoadedInput> in = load_input(a.in);
+        if (in->kind == InputKind::Bvh && maps_bvh_hand(a, out_kind, in->bvh->motion.skeleton)) {
+            store = bvh_hand_store(a, *in->bvh, out_kind);
+            if (signals) store = apply_signals(store, *signals);
+            if (out_kind == OutKind::Anybody)
+                return convert_to_anybody(a, *mode, first, last, edit, signals, std::move(store));
+        } else if (out_kind != OutKind::Anybody) {
+            loaded = std::move(in);
+        }
+    }
     if (out_kind == OutKind::Anybody) return convert_to_anybody(a, *mode, first, last, edit, signals);
     SolveOptions opt;
     opt.reference = *mode;
@@ -583,23 +666,24 @@ int run_convert(ConvertArgs a) {
     // into Frames); an edit gives its store and frame list; other inputs are
     // loaded as before.
     if (edit) {
-        std::shared_ptr<const FrameStore> store = edit->store;
+        store = edit->store;
         std::vector<int> frames = std::move(edit->clip_frames);
         opt.list_in = edit->in;
         opt.list_out = edit->out;
         edit.reset();  // the store and the frame list are all the export needs
         return convert_frames(a, out_kind, std::move(store), std::move(frames), opt, signals.has_value());
     }
-    std::shared_ptr<const FrameStore> store;
+    if (store) return convert_frames(a, out_kind, std::move(store), {}, opt, signals.has_value());
     if (file_is_take(a.in)) {
         store = read_frame_store(a.in);
     } else {
-        LoadedInput in = load_input(a.in);
+        LoadedInput in = loaded ? std::move(*loaded) : load_input(a.in);
         if (in.kind == InputKind::Bvh) {
             if (signals) {
                 print_error(
-                    "%s: --resample, --filter, --max-gap and .trc/.mot/.c3d output need a recording or take "
-                    "(a BVH holds angles, not the tracked hand)",
+                    "%s: --resample, --filter and --max-gap need a recording or take (a BVH holds angles, not "
+                    "the tracked hand; --hand left|right maps a body BVH's hand with finger joints onto the "
+                    "27-node hand)",
                     a.in.c_str());
                 return 2;
             }
@@ -652,10 +736,11 @@ void add_convert_command(CLI::App& app, CommandRunner& run) {
         ->check(CLI::IsMember({"none", "identity"}))
         ->capture_default_str();
     auto* hand = cmd->add_option("--hand", a->hand,
-                                 "which hand to solve (an edit: its own setting by default); both: CSV output only, "
-                                 "both hands in one table")
-                     ->check(CLI::IsMember({"right", "left", "both"}))
-                     ->capture_default_str();
+                                 "which hand to solve; by default both where the recording holds two hands and the "
+                                 "output can hold them (CSV, BVH, glTF, .trc, .c3d), else right (an edit: its own "
+                                 "setting); AnyBody and .mot hold one hand. A body BVH: the hand mapped onto the "
+                                 "27-node hand")
+                     ->check(CLI::IsMember({"right", "left", "both"}));  // the default depends on the input
     cmd->add_flag("--skeleton-only", a->skeleton_only,
                   "glTF: joints and animation only, without the generated skinned "
                   "tube mesh (one tapered capsule per bone)");
