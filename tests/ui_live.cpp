@@ -373,9 +373,7 @@ TEST_CASE(
     cp.out_path = dir + "/replay.take";
     CHECK(source_spec(cp.form).rfind("replay:", 0) == 0);
     play(*app, "key R\n", 2);
-    REQUIRE(frames_until(*app, [&] {
-        return cp.recording() && cp.framed();
-    }));  // the live view framed the hand
+    REQUIRE(frames_until(*app, [&] { return cp.recording() && cp.framed(); }));  // the live view framed the hand
     // Orbit the live view: a left drag over it turns its camera, not the viewport's.
     const LayoutRects::Rect v = app->layout().viewport;
     auto at = [](float x, float y) { return std::to_string(x) + " " + std::to_string(y); };
