@@ -369,14 +369,13 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
         return;
     }
     frozen_ = false;
-    kept_.clear();
-    kept_legend_.clear();
+    if (!keep) kept_.clear(), kept_legend_.clear();
     if (keep) kept_.begin(*dl);
     dl->AddRectFilled(ImVec2(x0, top), ImVec2(x1, bottom), palette::kTrack, 4);
     if (!m.solved() || curves.empty()) {
         const char* msg = !m.error().empty() ? m.error().c_str() : "Choose joints to plot (Joints\xE2\x80\xA6)";
         dl->AddText(ImVec2(x0 + 12, top + 10), palette::kTextDim, msg);
-        kept_.clear();
+        kept_.clear(), kept_legend_.clear();
         return;
     }
     // y range: all shown curves over the whole solve (stable while panning).
@@ -431,7 +430,15 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
     if (in_s > g.t0) dl->AddRectFilled(ImVec2(x0, top), ImVec2(g.x_of(in_s), bottom), palette::rgba(10, 11, 13, 130));
     if (out_s < g.t1) dl->AddRectFilled(ImVec2(g.x_of(out_s), top), ImVec2(x1, bottom), palette::rgba(10, 11, 13, 130));
     // Playhead, with a dot on each curve at the shown frame.
-    if (keep) kept_.end(*dl);
+    // The plot but its playhead changes only with the envelope, the y range,
+    // the in/out range and the filtered curves: kept again only then (not
+    // in every frame while playing).
+    const std::array<double, 8> drawn_key{
+        static_cast<double>(envelope_builds_), y0_, y1_, in_s, out_s, g.t0, g.t1, filtered ? 1.0 : 0.0};
+    if (keep && (drawn_key != kept_drawn_ || kept_.empty() || plot_key != kept_key_ || curves != kept_curves_)) {
+        kept_.end(*dl);
+        kept_drawn_ = drawn_key;
+    }
     const float px = playhead_line();
     // The frame shown at the playhead of a model (-1: none near it).
     auto frame_near = [&](const AngleModel& am) {

@@ -127,6 +127,7 @@ private:
     // runs: all but the playhead (kept_), then the legend.
     DrawListSnapshot kept_, kept_legend_;
     std::array<float, 4> kept_key_{};
+    std::array<double, 8> kept_drawn_{};  // what kept_ shows (curves_panel.cpp)
     std::vector<CurveKey> kept_curves_;
     bool frozen_ = false;
     double frozen_t0_ = 0, frozen_t1_ = 0;

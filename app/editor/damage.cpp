@@ -230,10 +230,7 @@ std::vector<PixelRect> DamageTracker::update(const ImDrawData& data, int width, 
 
 // ---- DrawListSnapshot -------------------------------------------------------------------
 
-void DrawListSnapshot::begin(const ImDrawList& list) {
-    parts_.clear();
-    start_idx_ = list.IdxBuffer.Size;
-}
+void DrawListSnapshot::begin(const ImDrawList& list) { start_idx_ = list.IdxBuffer.Size; }
 
 // The commands' index ranges are consecutive in IdxBuffer: each command's
 // part after start_idx_ is kept with the vertices it refers to.

@@ -60,9 +60,10 @@ void add_framebuffer_image(ImDrawList& list, const FramebufferImage& image);
 /// this way while a new solve is under way.
 class DrawListSnapshot {
 public:
-    /// Marks where the stretch starts (before drawing it into `list`).
+    /// Marks where the stretch starts (before drawing it into `list`); what
+    /// is kept stays until the next end().
     void begin(const ImDrawList& list);
-    /// Keeps everything `list` got since begin().
+    /// Keeps everything `list` got since begin() (instead of what was kept).
     void end(const ImDrawList& list);
     /// Adds the kept stretch to `list` (the current clip rectangle and
     /// texture are restored afterwards).
