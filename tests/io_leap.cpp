@@ -311,6 +311,17 @@ TEST_CASE("broken recordings give located errors") {
     expect_error("bad.lz", "!!!not base64!!!", "lz-string");
     expect_error("trunc.json.lz", lz_compress_base64(text).substr(0, 5000), "");
     expect_error("lines.jsonl", "{\"id\":1,\"timestamp\":5,\"hands\":[]}\n{\"id\":2,\n", ":2:");
+    // Numbers that no integer field can hold (found by the fuzzer: the cast
+    // to int64 was undefined behaviour): a located error.
+    expect_error("huge-timestamp.jsonl",
+                 "{\"timestamp\":1}\n{\"timestamp\":33333333333333333333333333333333333333333331}\n",
+                 "timestamp is out of range");
+    auto huge = pinch_frames_unpacked();
+    huge[2]["id"] = 1e300;
+    expect_error("huge-id.json", json(huge).dump(), "frame 3: id is out of range");
+    huge = pinch_frames_unpacked();
+    huge[1]["hands"][0]["id"] = -1e19;
+    expect_error("huge-hand-id.json", json(huge).dump(), "id is out of range");
     // A frame whose hand has no palm normal: named by frame number.
     auto frames = pinch_frames_unpacked();
     frames[3]["hands"][0].erase("palmNormal");

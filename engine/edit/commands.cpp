@@ -1,5 +1,7 @@
 #include "edit/commands.hpp"
 
+#include "util/json_number.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -403,22 +405,25 @@ EditState state_from_json(const json& j, int source_frames) {
     try {
         for (const json& jc : j["clips"]) {
             std::vector<Segment> segs;
-            for (const json& g : jc.at("segments")) segs.push_back(Segment{g.at(0).get<int>(), g.at(1).get<int>()});
+            for (const json& g : jc.at("segments"))
+                segs.push_back(
+                    Segment{json_integer_at<int>(g.at(0), "segment"), json_integer_at<int>(g.at(1), "segment")});
             Clip c(std::move(segs), source_frames, jc.at("name").get<std::string>());
-            c.set_in_out(jc.at("in").get<int>(), jc.at("out").get<int>());
+            c.set_in_out(json_integer_at<int>(jc.at("in"), "in"), json_integer_at<int>(jc.at("out"), "out"));
             for (const json& m : jc.at("markers"))
-                c.add_marker(
-                    Marker{m.at("id").get<int>(), m.at("source_frame").get<int>(), m.at("label").get<std::string>()});
+                c.add_marker(Marker{json_integer_at<int>(m.at("id"), "id"),
+                                    json_integer_at<int>(m.at("source_frame"), "source_frame"),
+                                    m.at("label").get<std::string>()});
             s.clips.push_back(std::move(c));
         }
-        s.current = j.at("current").get<int>();
+        s.current = json_integer_at<int>(j.at("current"), "current");
         auto ref = parse_reference_mode(j.at("reference").get<std::string>());
         if (!ref) throw EditError("unknown reference mode \"" + j.at("reference").get<std::string>() + "\"");
         s.settings.reference = *ref;
         std::string hand = j.at("hand").get<std::string>();
         if (hand != "left" && hand != "right") throw EditError("hand is \"left\" or \"right\", not \"" + hand + "\"");
         s.settings.hand = hand == "left" ? HandType::Left : HandType::Right;
-        s.next_marker_id = j.at("next_marker_id").get<int>();
+        s.next_marker_id = json_integer_at<int>(j.at("next_marker_id"), "next_marker_id");
     } catch (const json::exception& e) {
         throw EditError(std::string("malformed state: ") + e.what());
     }

@@ -2,6 +2,7 @@
 
 #include "util/error.hpp"
 #include "util/io_util.hpp"
+#include "util/json_number.hpp"
 #include "util/text_limits.hpp"
 
 #include <nlohmann/json.hpp>
@@ -277,7 +278,7 @@ ParsedHeader parse_header(const std::string& file, const std::string& text) {
     ParsedHeader p;
     p.end = nl + 1;
     try {
-        p.header.version = h.at("version").get<int>();
+        p.header.version = json_integer_at<int>(h.at("version"), "version");
         if (p.header.version > kEditFormatVersion)
             throw InputError(file,
                              "written by a newer version of rosemotion (edit format version " +
@@ -291,9 +292,10 @@ ParsedHeader parse_header(const std::string& file, const std::string& text) {
         p.header.stored_path = s.at("path").get<std::string>();
         p.header.stored_absolute_path = s.value("absolute_path", "");
         p.header.source.hash = parse_hash(file, s.at("hash").get<std::string>());
-        p.header.source.bytes = s.at("bytes").get<std::int64_t>();
-        p.header.source.frames = s.at("frames").get<int>();
-        p.header.history_budget_bytes = h.at("history_budget_bytes").get<std::size_t>();
+        p.header.source.bytes = json_integer_at<std::int64_t>(s.at("bytes"), "bytes");
+        p.header.source.frames = json_integer_at<int>(s.at("frames"), "frames");
+        p.header.history_budget_bytes =
+            json_integer_at<std::size_t>(h.at("history_budget_bytes"), "history_budget_bytes");
         p.base = h.at("base");
     } catch (const json::exception& e) {
         throw InputError(file, std::string("malformed header: ") + e.what(), 1);
@@ -403,9 +405,9 @@ EditReplay replay_edit_text(const std::string& file, const std::string& text,
                                  text.begin() + static_cast<std::ptrdiff_t>(nl));
             std::string op = j.value("op", "");
             if (op == "undo")
-                s.replay_undo(j.at("count").get<int>());
+                s.replay_undo(json_integer_at<int>(j.at("count"), "count"));
             else if (op == "redo")
-                s.replay_redo(j.at("count").get<int>());
+                s.replay_redo(json_integer_at<int>(j.at("count"), "count"));
             else
                 s.replay(command_from_json(j), j.value("merge", false));
         } catch (const json::exception& e) {

@@ -1,6 +1,7 @@
 // Leap recordings: leapjs-playback formatVersion 0.1 / 1 / 2 (.json, .json.lz),
 // plain JSON arrays of v6 frames and JSON-lines streams (docs/recording.md 2-3).
 #include "formats/leap/leap_recording.hpp"
+#include "util/json_number.hpp"
 
 #include "formats/leap/lzstring.hpp"
 #include "solve/metacarpals.hpp"
@@ -42,6 +43,18 @@ double num(const json& v, const char* what) {
     double d = v.get<double>();
     if (!std::isfinite(d)) throw FrameError(std::string(what) + " is not finite");
     return d;
+}
+
+// An integer field: a finite number within int64 (truncated).
+std::int64_t int_num(const json& v, const char* what) {
+    const std::optional<std::int64_t> i = int64_of(num(v, what));
+    if (!i) throw FrameError(std::string(what) + " is out of range");
+    return *i;
+}
+
+std::int64_t opt_int(const json& obj, const char* key, std::int64_t fallback) {
+    const json* v = member(obj, key);
+    return v ? int_num(*v, key) : fallback;
 }
 
 Vec3 vec3(const json& v, const char* what) {
@@ -126,7 +139,7 @@ Hand convert_hand(const json& h) {
         hand.type = HandType::Right;
     else
         throw FrameError("hand type \"" + t + "\" is neither left nor right");
-    hand.id = static_cast<std::int64_t>(opt_num(h, "id", 0));
+    hand.id = opt_int(h, "id", 0);
     hand.confidence = opt_num(h, "confidence", 1.0);
     hand.pinch_strength = opt_num(h, "pinchStrength", 0);
     hand.grab_strength = opt_num(h, "grabStrength", 0);
@@ -151,11 +164,12 @@ Hand convert_hand(const json& h) {
 // finger came with bases.
 void convert_pointable(const json& p, Hand& hand, bool seen[5], bool& has_bases, bool& has_carp) {
     int type = -1;
-    if (const json* t = member(p, "type")) type = static_cast<int>(num(*t, "pointable type"));
+    if (const json* t = member(p, "type"))  // beyond an int: reported as not a finger below
+        type = static_cast<int>(std::clamp<std::int64_t>(int_num(*t, "pointable type"), -1, 1000));
     if (type < 0) {
         const json* id = member(p, "id");
         if (!id) throw FrameError("pointable has neither type nor id");
-        type = static_cast<int>(static_cast<std::int64_t>(num(*id, "pointable id")) % 10);
+        type = static_cast<int>(int_num(*id, "pointable id") % 10);
     }
     if (type < 0 || type > 4) throw FrameError("pointable type " + std::to_string(type) + " is not a finger 0-4");
     if (seen[type]) throw FrameError("two pointables of finger type " + std::to_string(type) + " in one hand");
@@ -195,8 +209,8 @@ bool convert_frame(const json& f, Frame& out, ConvertStats& stats) {
     if (!ts && !hands) return false;  // header {"version":6}, device events, ...
     if (!ts) throw FrameError("frame has no timestamp");
     Frame frame;
-    frame.timestamp_us = static_cast<std::int64_t>(num(*ts, "timestamp"));
-    frame.id = static_cast<std::int64_t>(opt_num(f, "id", 0));
+    frame.timestamp_us = int_num(*ts, "timestamp");
+    frame.id = opt_int(f, "id", 0);
     frame.frame_rate = opt_num(f, "currentFrameRate", 0);
     if (hands && hands->is_array()) {
         for (const json& h : *hands) frame.hands.push_back(convert_hand(h));
@@ -210,7 +224,7 @@ bool convert_frame(const json& f, Frame& out, ConvertStats& stats) {
             if (const json* tool = member(p, "tool"); tool && tool->is_boolean() && tool->get<bool>()) continue;
             const json* hid = member(p, "handId");
             if (!hid) throw FrameError("pointable has no handId");
-            auto id = static_cast<std::int64_t>(num(*hid, "handId"));
+            auto id = int_num(*hid, "handId");
             std::size_t k = 0;
             while (k < frame.hands.size() && frame.hands[k].id != id) ++k;
             if (k == frame.hands.size()) continue;  // pointable of a hand not in the frame
@@ -389,7 +403,8 @@ void add_playback_recording(Take& take, const json& doc, bool lz, const std::str
             take.info.declared_frame_rate = fr->is_string() ? std::stod(fr->get<std::string>()) : fr->get<double>();
         } catch (...) {}
     }
-    if (const json* n = member(meta, "frames"); n && n->is_number()) take.info.declared_frames = n->get<std::int64_t>();
+    if (const json* n = member(meta, "frames"); n && n->is_number())
+        take.info.declared_frames = json_integer<std::int64_t>(*n).value_or(0);
     add_frames(take, frames, packed, name, stats);
     if (take.info.declared_frames >= 0 && take.info.declared_frames != static_cast<std::int64_t>(take.frames.size()))
         take.info.warnings.push_back("metadata declares " + std::to_string(take.info.declared_frames) +

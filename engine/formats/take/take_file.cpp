@@ -10,6 +10,7 @@
 
 #include "util/error.hpp"
 #include "util/io_util.hpp"
+#include "util/json_number.hpp"
 #include "util/text_limits.hpp"
 
 #include <zlib.h>
@@ -346,6 +347,17 @@ bool is_take_file(std::string_view bytes) { return bytes.size() >= 8 && std::mem
 
 namespace {
 
+// An integer member of an events or end chunk's JSON: 0 when missing or
+// null; a value that is not an integer fitting int64 (1e30) is a bad chunk
+// (a json::exception, as for other malformed JSON there).
+std::int64_t int_value(const json& j, const char* key) {
+    const auto it = j.find(key);
+    if (it == j.end() || it->is_null()) return 0;
+    const std::optional<std::int64_t> v = json_integer<std::int64_t>(*it);
+    if (!v) throw json::type_error::create(302, std::string("\"") + key + "\" is not an integer that fits", nullptr);
+    return *v;
+}
+
 struct ChunkHeader {
     std::uint32_t marker;
     std::uint16_t type;
@@ -482,9 +494,8 @@ std::uint16_t parse_take_header(std::string_view b, const std::string& name, Tak
         c.metadata.hand = str("hand");
         c.metadata.fps_setting = num("fps_setting");
         c.metadata.nominal_rate_hz = num("nominal_rate_hz");
-        c.metadata.start_unix_us = m.contains("start_unix_us") && m["start_unix_us"].is_number_integer()
-                                       ? m["start_unix_us"].get<std::int64_t>()
-                                       : 0;
+        c.metadata.start_unix_us =
+            m.contains("start_unix_us") ? json_integer<std::int64_t>(m["start_unix_us"]).value_or(0) : 0;
         c.metadata.start_time = str("start_time");
         c.metadata.host = str("host");
         c.metadata.writer = str("writer");
@@ -603,7 +614,7 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
                     if (json_nesting_beyond(text.substr(s, e - s)) != std::string_view::npos)
                         throw InputError(name, "event JSON nested too deep in the chunk at " + at(pos));
                     json j = json::parse(text.substr(s, e - s));
-                    c.events.push_back({j.value("t", std::int64_t{0}), j.value("text", std::string())});
+                    c.events.push_back({int_value(j, "t"), j.value("text", std::string())});
                 } catch (const json::exception&) {
                     ok = false;
                 }
@@ -616,11 +627,11 @@ TakeFileContents parse_take(std::string_view b, const std::string& name, FrameSt
                 json j = json::parse(std::string_view(p, h.size));
                 TakeEnd e;
                 e.stop_reason = j.value("stop_reason", std::string());
-                e.end_unix_us = j.value("end_unix_us", std::int64_t{0});
-                e.frames_from_source = j.value("frames_from_source", std::int64_t{0});
-                e.frames_recorded = j.value("frames_recorded", std::int64_t{0});
-                e.frames_dropped = j.value("frames_dropped", std::int64_t{0});
-                e.hands_dropped = j.value("hands_dropped", std::int64_t{0});
+                e.end_unix_us = int_value(j, "end_unix_us");
+                e.frames_from_source = int_value(j, "frames_from_source");
+                e.frames_recorded = int_value(j, "frames_recorded");
+                e.frames_dropped = int_value(j, "frames_dropped");
+                e.hands_dropped = int_value(j, "hands_dropped");
                 e.device = j.value("device", std::string());
                 c.end = e;
                 rec.closed = true;
