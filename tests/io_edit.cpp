@@ -291,6 +291,20 @@ TEST_CASE("edit file: a bad line, a newer version and a foreign file are refused
                          InputError);
     CHECK_THROWS_WITH_AS(EditFile::read_header(dir + "/newer.rmedit"), doctest::Contains("newer version"), InputError);
 
+    // A number no double holds in the header (1e999: json::out_of_range, a
+    // fuzz finding that escaped) and a float where an integer must be
+    // (1e30 frames: the cast was undefined behaviour): errors on line 1.
+    for (const char* bad : {"1e999", "1e30", "12.5e300"}) {
+        std::string huge = text;
+        const std::size_t f = huge.find("\"frames\":");
+        REQUIRE(f != std::string::npos);
+        const std::size_t e = huge.find_first_of(",}", f);
+        huge.replace(f + 9, e - (f + 9), bad);
+        write_file_atomic(dir + "/huge.rmedit", huge);
+        CHECK_THROWS_WITH_AS(EditFile::read_header(dir + "/huge.rmedit"), doctest::Contains("huge.rmedit:1"),
+                             InputError);
+    }
+
     // Not an edit file at all.
     CHECK_THROWS_WITH_AS(EditFile::open(src, load_timeline), doctest::Contains("not"), InputError);
 }

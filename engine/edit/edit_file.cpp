@@ -268,7 +268,7 @@ ParsedHeader parse_header(const std::string& file, const std::string& text) {
     json h;
     try {
         h = json::parse(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nl));
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999 (a fuzz finding)
         throw InputError(file, std::string("header is not JSON: ") + e.what(), 1);
     }
     // find() and == do not throw, whatever "format" holds (value() threw

@@ -70,7 +70,7 @@ NeutralPose parse_neutral_pose(const std::string& text, const std::string& file)
     json doc;
     try {
         doc = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e999
         throw InputError(file, std::string("invalid JSON: ") + e.what());
     }
     NeutralPose pose;
