@@ -304,7 +304,13 @@ ParsedHeader parse_header(const std::string& file, const std::string& text) {
     fs::path rel(p.header.stored_path);
     std::string resolved =
         rel.is_absolute() ? rel.string() : (fs::path(folder_of(file)) / rel).lexically_normal().string();
-    if (!fs::exists(resolved) && !p.header.stored_absolute_path.empty() && fs::exists(p.header.stored_absolute_path))
+    // exists() with an error code: a path the system cannot look up (a name
+    // too long, ENAMETOOLONG: a fuzz finding) is a path that is not there.
+    auto there = [](const std::string& path) {
+        std::error_code ec;
+        return fs::exists(path, ec);
+    };
+    if (!there(resolved) && !p.header.stored_absolute_path.empty() && there(p.header.stored_absolute_path))
         resolved = p.header.stored_absolute_path;
     p.header.source.path = resolved;
     for (std::size_t i = p.end; i < text.size(); ++i)
@@ -342,7 +348,8 @@ EditHeader EditFile::read_header(const std::string& edit_path) {
 std::unique_ptr<EditFile> EditFile::open(const std::string& edit_path, const EditSourceLoader& load,
                                          EditOpenOptions options) {
     EditHeader h = read_header(edit_path);
-    if (!fs::exists(h.source.path))
+    std::error_code ec;
+    if (!fs::exists(h.source.path, ec))
         throw InputError(edit_path,
                          "its source \"" + h.stored_path + "\" is missing (looked for " + h.source.path +
                              (h.stored_absolute_path.empty() ? "" : " and " + h.stored_absolute_path) + ")",
