@@ -15,6 +15,18 @@
 
 namespace rosemotion {
 
+/// A finite double as a T (truncated), std::nullopt when it does not fit.
+template <class T>
+std::optional<T> integer_of(double d) {
+    static_assert(std::numeric_limits<T>::is_integer);
+    constexpr T lo = std::numeric_limits<T>::min(), hi = std::numeric_limits<T>::max();
+    d = std::trunc(d);
+    // hi + 1 is a power of two, exact as a double; hi itself may not be.
+    const double above = (static_cast<double>(hi / 2) + 1) * 2;
+    if (!std::isfinite(d) || d < static_cast<double>(lo) || d >= above) return std::nullopt;
+    return static_cast<T>(d);
+}
+
 /// The value of a JSON number as a T: an integer within T's range, or a
 /// finite floating-point number whose value (truncated) is within it;
 /// std::nullopt for anything else (not a number, too large, NaN).
@@ -27,20 +39,13 @@ std::optional<T> json_integer(const nlohmann::json& v) {
         if (u > static_cast<std::uint64_t>(hi)) return std::nullopt;
         return static_cast<T>(u);
     }
-    if (v.is_number_integer()) {
+    if (v.is_number_integer()) {  // signed (a parsed non-negative number is unsigned, above)
         const std::int64_t i = v.get<std::int64_t>();
-        if ((std::numeric_limits<T>::is_signed && i < static_cast<std::int64_t>(lo)) || (i < 0 && lo == 0) ||
-            (i > 0 && static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(hi)))
-            return std::nullopt;
+        if (i < 0 && (lo == 0 || i < static_cast<std::int64_t>(lo))) return std::nullopt;
+        if (i > 0 && static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(hi)) return std::nullopt;
         return static_cast<T>(i);
     }
-    if (v.is_number_float()) {
-        const double d = std::trunc(v.get<double>());
-        // hi + 1 is a power of two, exact as a double; hi itself may not be.
-        const double above = (static_cast<double>(hi / 2) + 1) * 2;
-        if (!std::isfinite(d) || d < static_cast<double>(lo) || d >= above) return std::nullopt;
-        return static_cast<T>(d);
-    }
+    if (v.is_number_float()) return integer_of<T>(v.get<double>());
     return std::nullopt;
 }
 
@@ -51,13 +56,6 @@ T json_integer_at(const nlohmann::json& v, const char* what) {
     const std::optional<T> r = json_integer<T>(v);
     if (!r) throw nlohmann::json::type_error::create(302, std::string(what) + " is not an integer that fits", nullptr);
     return *r;
-}
-
-/// A finite double as an int64 (truncated), std::nullopt when it does not fit.
-inline std::optional<std::int64_t> int64_of(double d) {
-    d = std::trunc(d);
-    if (!std::isfinite(d) || d < -9223372036854775808.0 || d >= 9223372036854775808.0) return std::nullopt;
-    return static_cast<std::int64_t>(d);
 }
 
 }  // namespace rosemotion

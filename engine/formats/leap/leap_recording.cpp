@@ -47,7 +47,7 @@ double num(const json& v, const char* what) {
 
 // An integer field: a finite number within int64 (truncated).
 std::int64_t int_num(const json& v, const char* what) {
-    const std::optional<std::int64_t> i = int64_of(num(v, what));
+    const std::optional<std::int64_t> i = integer_of<std::int64_t>(num(v, what));
     if (!i) throw FrameError(std::string(what) + " is out of range");
     return *i;
 }
