@@ -239,6 +239,34 @@ TEST_CASE("capture: start() does not wait for the source, an open() error is an 
     CHECK(events[2].kind == CaptureEventKind::Stopped);
 }
 
+TEST_CASE("capture: the rate shown is the source's by its timestamps, also when frames arrive in bursts") {
+    // A 100 Hz source whose frames arrive 30 at a time every 300 ms, as from
+    // a capture thread that was held up and catches up. By arrival a half
+    // second window holds 31 frames in 0.6 s or 61 in 0.9 s: 52 or 68 Hz.
+    struct Bursty : FrameSource {
+        SyntheticSource synth{[] {
+            SyntheticOptions o;
+            o.realtime = false;
+            o.rate_hz = 100;
+            return o;
+        }()};
+        int next = 0;
+        std::string name() const override { return "bursty"; }
+        PollStatus poll(Frame& out, int) override {
+            if (next >= 150) return PollStatus::Ended;
+            if (next % 30 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(300));
+            out = synth.frame(next++);
+            return PollStatus::Frame;
+        }
+    };
+    Capture cap(std::make_unique<Bursty>(), {});
+    cap.start();
+    cap.join();
+    CaptureStats s = cap.stats();
+    CHECK(s.frames_from_source == 150);
+    CHECK(s.rate_hz == doctest::Approx(100).epsilon(1e-9));
+}
+
 TEST_CASE("recorder: frame-rate setting and hand choice follow docs/recording.md 6") {
     SyntheticOptions o;
     o.realtime = false;

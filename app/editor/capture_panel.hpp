@@ -81,7 +81,7 @@ struct DeviceStatus {
 
 /// What the panel measured while live (the bench and the tests read it).
 struct LiveFigures {
-    double rate_hz = 0;                    ///< frames from the source per second
+    double rate_hz = 0;                    ///< the source's frame rate (its timestamps)
     std::int64_t frames = 0, dropped = 0;  ///< from the source / lost in the ring (all takes)
     std::int64_t curve_skipped = 0;        ///< curve samples skipped because the UI was slow (never take frames)
     double latency_ms = 0;                 ///< source delivered -> shown by the UI (last UI frame)

@@ -242,13 +242,25 @@ void Capture::run_source() {
     Frame frame;
     std::string reason;
     bool failed = false;
+    // The rate is the source's own: frames per second of its timestamps over
+    // the frames of the last ~0.5 s of wall time. A thread that was held up
+    // and then catches up delivers a burst, but its frames still carry their
+    // source times, so the figure stays the device's rate. A source whose
+    // timestamps do not advance falls back to the arrival rate.
     std::int64_t window_start = steady_ns(), window_frames = 0;
+    std::int64_t anchor_us = 0, last_us = 0;  // source time before the window, of its last frame
+    bool anchored = false;
     auto update_rate = [&](std::int64_t now) {
         if (now - window_start < 500000000) return;
-        rate_hz_.store(static_cast<double>(window_frames) * 1e9 / static_cast<double>(now - window_start),
-                       std::memory_order_relaxed);
+        double rate = 0;
+        if (window_frames > 0 && anchored && last_us > anchor_us)
+            rate = static_cast<double>(window_frames) * 1e6 / static_cast<double>(last_us - anchor_us);
+        else if (window_frames > 0)
+            rate = static_cast<double>(window_frames) * 1e9 / static_cast<double>(now - window_start);
+        rate_hz_.store(rate, std::memory_order_relaxed);
         window_start = now;
         window_frames = 0;
+        anchor_us = last_us;
     };
     auto bump = [](std::atomic<std::int64_t>& c, std::int64_t by = 1) {
         c.store(c.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);  // single writer
@@ -330,7 +342,13 @@ void Capture::run_source() {
         const std::int64_t done = steady_ns();
         work_ns_.record(done - produced);
         progress_ns_.store(done, std::memory_order_release);
-        ++window_frames;
+        if (!anchored) {
+            anchored = true;  // the first frame only sets where source time starts
+            anchor_us = last_us = frame.timestamp_us;
+        } else {
+            ++window_frames;
+            last_us = frame.timestamp_us;
+        }
         update_rate(done);
         if (options_.max_frames > 0 && n >= options_.max_frames) {
             reason = "frame count reached";

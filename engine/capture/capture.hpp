@@ -142,7 +142,7 @@ struct CaptureStats {
     std::int64_t frames_dropped = 0;      ///< of those, not put into the ring because it was full
     std::int64_t hands_dropped = 0;       ///< hands beyond kTakeMaxHands in a frame (not in its record)
     std::int64_t events_dropped = 0;      ///< events lost because the event ring was full
-    double rate_hz = 0;                   ///< frames from the source per second over the last ~0.5 s
+    double rate_hz = 0;                   ///< the source's frame rate by its timestamps over the last ~0.5 s
     bool finished = false;                ///< the thread has ended
     bool failed = false;                  ///< it ended because the source threw
     std::string stop_reason;              ///< once finished: "source ended", "frame count reached", the reason
