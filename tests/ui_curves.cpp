@@ -6,6 +6,7 @@
 // CLI's; a screenshot baseline.
 #include "render_support.hpp"
 #include "test_util.hpp"
+#include "two_hand_take.hpp"
 
 #include "editor/angle_model.hpp"
 #include "editor/curves_panel.hpp"
@@ -316,6 +317,61 @@ TEST_CASE("ui export: BVH, CSV and AnyBody from the panel equal rosemotion conve
     ex.wait();
     CHECK(ex.error().find("no-such-folder") != std::string::npos);
     CHECK(!fs::exists(q.out));
+}
+
+TEST_CASE("ui export: Hand Both, the default for a two-hand take, writes the files of convert --hand both") {
+    const std::string dir = testutil::scratch_dir("ui_export_both");
+    const std::string take = testutil::write_two_hand_take(dir);
+    HostOptions o;
+    o.width = 1280;
+    o.height = 720;
+    o.time_step_s = 1.0 / 60;
+    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    run_frames(*app, 2);
+    ExportPanel& ex = app->export_panel();
+    CHECK(ex.form.both_hands);  // two hands in the file: both, as convert without --hand
+    ex.open = true;
+    ex.form.format = ExportFormat::Csv;
+    run_frames(*app, 3);
+    REQUIRE(app->frame(true));
+    write_file_atomic(dir + "/export-both.png", render::encode_png(app->last_capture()));
+    for (const char* name : {"both.csv", "both.bvh", "both.glb"}) {
+        ExportRequest q = ex.form;
+        const std::string ext = fs::path(name).extension().string();
+        q.format = ext == ".csv" ? ExportFormat::Csv : ext == ".bvh" ? ExportFormat::Bvh : ExportFormat::Gltf;
+        q.out = dir + "/editor-" + name;
+        q.source_frames = app->range_frames();
+        app->export_panel().fill_clip(q);
+        REQUIRE(ex.start(app->angles_shared(), q));
+        while (ex.running()) REQUIRE(app->frame());
+        ex.wait();
+        INFO(ex.error());
+        REQUIRE(ex.error().empty());
+        // 133 right-hand frames, the left missing in frames 40-49.
+        CHECK(ex.status().find("(both hands, 133 right, 123 left frames") != std::string::npos);
+        if (ext != ".csv") CHECK(ex.status().find("frames 40-49") != std::string::npos);
+        auto r = testutil::run({testutil::exe(), "convert", take, dir + "/cli-" + name});
+        REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+        CHECK(r.out.find("both hands") != std::string::npos);
+        CHECK(bytes(q.out) == bytes(dir + "/cli-" + name));
+    }
+    // One hand chosen: the right hand's file, as convert --hand right.
+    ExportRequest q = ex.form;
+    q.format = ExportFormat::Csv;
+    q.both_hands = false;
+    q.options.hand = HandType::Right;
+    q.out = dir + "/editor-right.csv";
+    q.source_frames = app->range_frames();
+    app->export_panel().fill_clip(q);
+    REQUIRE(ex.start(app->angles_shared(), q));
+    ex.wait();
+    REQUIRE(ex.error().empty());
+    REQUIRE(testutil::run({testutil::exe(), "convert", take, dir + "/cli-right.csv", "--hand", "right"}).exit_code ==
+            0);
+    CHECK(bytes(q.out) == bytes(dir + "/cli-right.csv"));
+    // A one-hand file opens with one hand chosen.
+    REQUIRE(app->open_file(kPinch));
+    CHECK(!app->export_panel().form.both_hands);
 }
 
 TEST_CASE("ui export: the report and the comparison are the command line's, written in the background") {

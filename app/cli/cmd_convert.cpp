@@ -10,6 +10,7 @@
 #include "formats/anyscript/anyscript_cut.hpp"
 #include "formats/anyscript/anyscript_reader.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
+#include "formats/both_hands.hpp"
 #include "formats/c3d/c3d.hpp"
 #include "formats/csv/angles_csv.hpp"
 #include "formats/gltf/gltf.hpp"
@@ -18,7 +19,6 @@
 #include "solve/angles.hpp"
 #include "solve/metacarpals.hpp"
 #include "solve/solver.hpp"
-#include "solve/two_hands.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
 
@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -368,90 +367,32 @@ int convert_to_take(const ConvertArgs& a, const FrameStore& store) {
     return 0;
 }
 
-// Frames (0-based) as 1-based ranges: "frames 40-49, 60".
-std::string frame_ranges(const std::vector<int>& frames) {
-    std::string out;
-    for (std::size_t i = 0; i < frames.size();) {
-        std::size_t j = i;
-        while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
-        out += (out.empty() ? "frames " : ", ") + std::to_string(frames[i] + 1) +
-               (j > i ? "-" + std::to_string(frames[j] + 1) : "");
-        i = j + 1;
-    }
-    return out;
-}
-
-// --hand both: each side that the frames hold, solved on its own (its own
-// first accepted frame); `what` lists the frames accepted per side.
-std::vector<SolveResult> solve_sides(const ConvertArgs& a, const TrackCache& cache, const std::vector<int>& frames,
-                                     SolveOptions opt, std::string& what) {
-    std::vector<SolveResult> out;
-    for (HandType side : {HandType::Right, HandType::Left}) {
-        if (cache.rows(side) == 0) continue;
-        opt.hand = side;
-        SolveResult r;
-        try {
-            r = solve(cache, frames, opt);
-        } catch (const InputError&) {
-            continue;  // no frame of this side in the frames or the range
-        }
-        if (r.frames() == 0) continue;
-        what += (what.empty() ? "" : ", ") + std::to_string(r.frames()) + " " + to_string(side);
-        out.push_back(std::move(r));
-    }
-    if (out.empty()) throw InputError(a.in, "no frame has a hand");
-    return out;
-}
-
-// --hand both to CSV (format_angles_csv of SideAngles) or BVH
-// (merge_hand_motions: one hierarchy, a missing hand holds its last pose).
+// --hand both to CSV (format_angles_csv of SideAngles), BVH or glTF
+// (merge_hand_motions: one hierarchy, a missing hand holds its last pose);
+// formats/both_hands.hpp, as the editor's export panel.
 int convert_both(const ConvertArgs& a, OutKind out_kind, const TrackCache& cache, const std::vector<int>& frames,
                  const SolveOptions& opt) {
-    std::string what;
-    std::vector<SolveResult> solved = solve_sides(a, cache, frames, opt, what);
+    const BothHands both = solve_both_hands(cache, frames, opt, a.in);
     if (out_kind == OutKind::Csv) {
-        std::vector<SideAngles> sides;
-        for (const SolveResult& r : solved) {
-            SideAngles s;
-            s.table = angles_of(r, a.arm_estimate == "identity" ? ArmEstimate::Identity : ArmEstimate::NotMeasured);
-            s.timestamps_us = r.track.timestamps_us;
-            sides.push_back(std::move(s));
-        }
-        write_angles_csv(a.out, sides);
+        write_angles_csv(a.out, both_hands_angles(both, a.arm_estimate == "identity" ? ArmEstimate::Identity
+                                                                                     : ArmEstimate::NotMeasured));
     } else {
         const BvhChannels channels = a.channels == "position" ? BvhChannels::Position : BvhChannels::Rotation;
-        std::vector<HandMotion> sides;
-        std::map<int, std::int64_t> time_of;  // source frame -> timestamp
-        for (const SolveResult& r : solved) {
-            sides.push_back({to_motion(r, channels), r.track.source_frames});
-            for (int i = 0; i < r.frames(); ++i)
-                time_of[r.track.source_frames[static_cast<std::size_t>(i)]] =
-                    r.track.timestamps_us[static_cast<std::size_t>(i)];
-        }
-        std::vector<std::vector<int>> held;
-        const Motion m = merge_hand_motions(sides, held);
-        std::vector<std::string> notes;
-        for (std::size_t s = 0; s < held.size(); ++s)
-            if (!held[s].empty()) {
-                notes.push_back(std::string("the ") + to_string(solved[s].track.side) + " hand is missing in " +
-                                std::to_string(held[s].size()) + " of " + std::to_string(m.frames) + " frames (" +
-                                frame_ranges(held[s]) + "); it holds its last pose there");
-                std::fprintf(stderr, "note: %s\n", notes.back().c_str());
-            }
+        BothHandsMotion m = both_hands_motion(both, channels);
+        for (const std::string& n : m.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
         if (out_kind == OutKind::Gltf) {
             GltfOptions g;
             g.skeleton_only = a.skeleton_only;
             g.frame = leap_gltf_frame();
             if (a.unit_scale > 0) g.frame.metres_per_unit = a.unit_scale;
-            for (const auto& [f, t] : time_of)
-                g.times_s.push_back(static_cast<double>(t - time_of.begin()->second) * 1e-6);
-            g.notes = notes;
-            if (solved.front().track.carpals_estimated) g.notes.push_back(kCarpalsEstimatedNote);
-            return write_gltf_out(a, m, g, "both hands (" + what + " frames accepted)");
+            g.times_s = std::move(m.times_s);
+            g.notes = m.notes;
+            if (both.sides.front().track.carpals_estimated) g.notes.push_back(kCarpalsEstimatedNote);
+            return write_gltf_out(a, m.motion, g, "both hands (" + both.accepted + " frames accepted)");
         }
-        write_bvh(a.out, m);
+        write_bvh(a.out, m.motion);
     }
-    std::printf("%s: both hands (%s frames accepted, %s reference) -> %s\n", a.in.c_str(), what.c_str(),
+    std::printf("%s: both hands (%s frames accepted, %s reference) -> %s\n", a.in.c_str(), both.accepted.c_str(),
                 to_string(opt.reference), a.out.c_str());
     return 0;
 }

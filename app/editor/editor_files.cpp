@@ -159,6 +159,10 @@ void EditorApp::install(Loaded l) {
             }
         export_->set_default_base((src.parent_path() / stem).string());
     }
+    // As convert without --hand: both hands where the file holds two and
+    // the format holds both (the panel's Hand: Both).
+    export_->form.both_hands = angles_ && angles_->available() && angles_->cache()->rows(HandType::Right) > 0 &&
+                               angles_->cache()->rows(HandType::Left) > 0;
     if (renderer_) {
         viewport_ = std::make_unique<Viewport3D>(*renderer_, *source_);
         if (options) viewport_->options() = *options;

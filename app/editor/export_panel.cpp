@@ -2,6 +2,7 @@
 
 #include "anybody/interpolation_files.hpp"
 #include "formats/anyscript/anyscript_writer.hpp"
+#include "formats/both_hands.hpp"
 #include "formats/bvh/bvh_writer.hpp"
 #include "formats/csv/angles_csv.hpp"
 #include "formats/gltf/gltf.hpp"
@@ -188,6 +189,38 @@ void export_anybody(const AngleModel& model, const ExportRequest& q, const std::
     progress = 1.0f;
 }
 
+// BVH, CSV or glTF of both hands: convert --hand both's solve and writers
+// (formats/both_hands.hpp). Returns the status notes.
+std::string export_both_hands(const AngleModel& model, const ExportRequest& q, const TrackCache& cache,
+                              const std::vector<int>& frames, const SolveOptions& opt, std::atomic<float>& progress) {
+    const BothHands both = solve_both_hands(cache, frames, opt, model.path());
+    progress = 0.5f;
+    std::string notes = "both hands, " + both.accepted + " frames";
+    if (q.format == ExportFormat::Csv) {
+        write_angles_csv(q.out, both_hands_angles(both, q.arm));
+    } else {
+        BothHandsMotion m = both_hands_motion(both, q.channels);
+        for (const std::string& n : m.notes) notes += "; " + n;
+        if (q.format == ExportFormat::Bvh) {
+            write_bvh(q.out, m.motion);
+        } else {
+            GltfOptions g;
+            g.frame = leap_gltf_frame();
+            g.times_s = std::move(m.times_s);
+            g.notes = m.notes;
+            if (both.sides.front().track.carpals_estimated) g.notes.push_back(kCarpalsEstimatedNote);
+            g.animation_name = stem_of(model.path());
+            try {
+                write_gltf(q.out, m.motion, g);
+            } catch (const std::invalid_argument& e) {
+                throw InputError(model.path(), e.what());
+            }
+        }
+    }
+    progress = 1.0f;
+    return notes;
+}
+
 }  // namespace
 
 std::optional<SignalOptions> SignalForm::options() const {
@@ -211,17 +244,21 @@ std::optional<SignalOptions> SignalForm::options() const {
     return o;
 }
 
-void run_export(const AngleModel& model, const ExportRequest& q, const std::atomic<bool>& cancel,
-                std::atomic<float>& progress) {
+bool holds_both_hands(ExportFormat f) {
+    return f == ExportFormat::Bvh || f == ExportFormat::Csv || f == ExportFormat::Gltf;
+}
+
+std::string run_export(const AngleModel& model, const ExportRequest& q, const std::atomic<bool>& cancel,
+                       std::atomic<float>& progress) {
     if (q.out.empty()) throw std::runtime_error("no output path given");
     if (q.format == ExportFormat::Png) {
         if (q.image.width <= 0) throw std::runtime_error("no picture to write to " + q.out);
         progress = 0.3f;
         const std::string png = render::encode_png(q.image);
-        if (cancel) return;
+        if (cancel) return {};
         write_file_atomic(q.out, png);
         progress = 1.0f;
-        return;
+        return {};
     }
     if (!model.available()) throw InputError(model.path(), "export needs a Leap recording or take");
     progress = 0.05f;
@@ -229,15 +266,15 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
         if (q.source_frames.empty()) throw std::runtime_error("no frames to write to " + q.out);
         write_take_range(model, q, cancel, progress);
         progress = 1.0f;
-        return;
+        return {};
     }
     if (q.format == ExportFormat::Report || q.format == ExportFormat::Compare) {
         run_tool_export(model, q, cancel, progress);
-        return;
+        return {};
     }
     if (q.format == ExportFormat::AnyBody) {
         export_anybody(model, q, cancel, progress);
-        return;
+        return {};
     }
     // The same solve as `rosemotion convert` (cmd_convert.cpp).
     std::shared_ptr<const TrackCache> cache = model.cache();
@@ -248,11 +285,12 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
         conditioned = conditioned_clip(model, q, frames, opt);
         cache = TrackCache::build(conditioned);
         progress = 0.3f;
-        if (cancel) return;
+        if (cancel) return {};
     }
+    if (q.both_hands && holds_both_hands(q.format)) return export_both_hands(model, q, *cache, frames, opt, progress);
     SolveResult r = solve(*cache, frames, opt);
     progress = 0.5f;
-    if (cancel) return;
+    if (cancel) return {};
     switch (q.format) {
         case ExportFormat::Bvh:
             write_bvh(q.out, to_motion(r, q.channels));
@@ -291,6 +329,7 @@ void run_export(const AngleModel& model, const ExportRequest& q, const std::atom
             break;  // handled above or in start()
     }
     progress = 1.0f;
+    return {};
 }
 
 ExportPanel::~ExportPanel() {
@@ -357,8 +396,9 @@ bool ExportPanel::start(const std::shared_ptr<const AngleModel>& model, ExportRe
     worker_ = std::thread([this, model, q = std::move(request)] {
         std::string status, error;
         try {
-            run_export(*model, q, cancel_, progress_);
-            status = cancel_ ? "Export cancelled: nothing written" : "Wrote " + q.out;
+            const std::string notes = run_export(*model, q, cancel_, progress_);
+            status = cancel_ ? "Export cancelled: nothing written"
+                             : "Wrote " + q.out + (notes.empty() ? "" : " (" + notes + ")");
         } catch (const std::exception& e) {
             error = e.what();
         }
@@ -609,10 +649,17 @@ void ExportPanel::draw(const std::shared_ptr<const AngleModel>& model, const std
         int ref = static_cast<int>(form.options.reference);
         if (ImGui::Combo("Reference", &ref, refs, 3)) form.options.reference = static_cast<ReferenceMode>(ref);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("The pose the angles are measured from");
-        int hand = form.options.hand == HandType::Left ? 0 : 1;
-        const char* hands[] = {"Left", "Right"};
-        if (ImGui::Combo("Hand", &hand, hands, 2)) form.options.hand = hand == 0 ? HandType::Left : HandType::Right;
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Which hand is solved and written");
+        // Both: BVH, CSV and glTF hold two hands (as convert --hand both).
+        const bool two = holds_both_hands(form.format);
+        int hand = two && form.both_hands ? 2 : form.options.hand == HandType::Left ? 0 : 1;
+        const char* hands[] = {"Left", "Right", "Both"};
+        if (ImGui::Combo("Hand", &hand, hands, two ? 3 : 2)) {
+            form.both_hands = hand == 2;
+            if (hand < 2) form.options.hand = hand == 0 ? HandType::Left : HandType::Right;
+        }
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip(two ? "Which hand is solved and written; Both: each hand solved on its own, one file"
+                                  : "Which hand is solved and written (this format holds one)");
         if (form.format == ExportFormat::Bvh || form.format == ExportFormat::Gltf) {
             int ch = form.channels == BvhChannels::Position ? 1 : 0;
             const char* chans[] = {"Rotation (root 6, others 3)", "Position (6 everywhere)"};

@@ -56,6 +56,10 @@ struct ExportRequest {
     ExportFormat format = ExportFormat::Bvh;
     std::string out;       ///< file (folder for AnyBody)
     SolveOptions options;  ///< reference and hand
+    /// BVH, CSV, glTF: both hands in one file, each solved on its own
+    /// (formats/both_hands.hpp, as `convert --hand both`); options.hand is
+    /// then unused. The other formats hold one hand.
+    bool both_hands = false;
     BvhChannels channels = BvhChannels::Rotation;
     std::vector<int> source_frames;  ///< 0-based, in order
     /// The whole clip (clip order) the in/out range lies in, and the range's
@@ -102,11 +106,16 @@ struct SignalForm {
 /// export window and the curves panel's filter popup.
 bool signal_fields(SignalForm& f);
 
+/// Whether a request of this format can hold both hands.
+bool holds_both_hands(ExportFormat f);
+
 /// Runs one request synchronously (the worker calls it). `cancel` is looked
-/// at between the solve and the write; `progress` goes 0..1. Throws
-/// InputError / std::runtime_error naming the file.
-void run_export(const AngleModel& model, const ExportRequest& request, const std::atomic<bool>& cancel,
-                std::atomic<float>& progress);
+/// at between the solve and the write; `progress` goes 0..1. Returns notes
+/// for the status line (both hands: the frames accepted per side, where a
+/// side holds its last pose), "" for none. Throws InputError /
+/// std::runtime_error naming the file.
+std::string run_export(const AngleModel& model, const ExportRequest& request, const std::atomic<bool>& cancel,
+                       std::atomic<float>& progress);
 
 class ExportPanel {
 public:
