@@ -14,7 +14,15 @@ bash "$here/scripts/setup.sh"
 
 # Leaks inside Mesa's OSMesa are not ours: tests/sanitizers/lsan.supp explains
 # each suppression. UBSan and TSan findings stop the program (the test fails).
-export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+# intercept_tls_get_addr=0: GCC 12's sanitizer runtime tells a dynamic TLS
+# block of a dlopen'ed library (Mesa's) from glibc's by its address modulo
+# 4096, which some address layouts fool; LeakSanitizer then scans a range
+# that is not memory and its tracer dies ("Tracer caught signal 11", exit 1
+# with no report: `rosemotion render` about one run in two here, 2026-12-24).
+# Without the interceptor the dynamic TLS of those libraries is not a root
+# of the leak scan; the static TLS, stacks and globals of our code still are
+# (google/sanitizers issue 1322; docs/reliability.md section 4).
+export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:intercept_tls_get_addr=0"
 export LSAN_OPTIONS="suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$here/tests/sanitizers/tsan.supp"

@@ -71,17 +71,17 @@ TEST_CASE("render cli: every input kind draws (recording .json and .json.lz, BVH
 TEST_CASE("render cli: --frames writes a numbered series, --time picks the nearest frame") {
     std::string dir = testutil::scratch_dir("render-cli-series");
     auto r = render({kPinch, "--frames", "5:17:4", "--size", "64x48", "--out", dir + "/series"});
-    REQUIRE(r.exit_code == 0);
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     std::vector<std::string> names;
     for (auto& p : testutil::list_dir(dir + "/series")) names.push_back(fs::path(p).filename().string());
     CHECK(names ==
           std::vector<std::string>{"frame_000005.png", "frame_000009.png", "frame_000013.png", "frame_000017.png"});
     // Frame 60 is at 1.041 s in this recording.
     r = render({kPinch, "--time", "1.04", "--size", "64x48", "--out", dir + "/t.png"});
-    REQUIRE(r.exit_code == 0);
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     CHECK(contains(r.out, "frame 60 (1.041 s)"));
     auto f = render({kPinch, "--frame", "60", "--size", "64x48", "--out", dir + "/f.png"});
-    REQUIRE(f.exit_code == 0);
+    REQUIRE_MESSAGE(f.exit_code == 0, f.err);
     CHECK(rosemotion::read_file(dir + "/t.png") == rosemotion::read_file(dir + "/f.png"));
 }
 

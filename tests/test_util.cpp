@@ -136,6 +136,16 @@ RunResult run_captured(const std::vector<std::string>& argv, unsigned long long 
     fd = open(err.c_str(), O_RDONLY);
     r.err = slurp_fd(fd);
     close(fd);
+    // In the sanitizer builds a child's report makes it exit 1 (ASan, LSan,
+    // UBSan with halt_on_error); the tests check exit codes, not stderr, so
+    // the report goes to the test's own output, which ctest shows.
+    for (const char* mark :
+         {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "WARNING: ThreadSanitizer"})
+        if (r.err.find(mark) != std::string::npos) {
+            std::fprintf(stderr, "%s exited %d with a sanitizer report:\n%s\n", argv.front().c_str(), r.exit_code,
+                         r.err.c_str());
+            break;
+        }
     return r;
 }
 
