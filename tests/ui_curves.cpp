@@ -374,6 +374,47 @@ TEST_CASE("ui export: Hand Both, the default for a two-hand take, writes the fil
     CHECK(!app->export_panel().form.both_hands);
 }
 
+TEST_CASE("ui curves: a take of the left hand alone opens on the left hand, its export is convert --hand left") {
+    const std::string dir = testutil::scratch_dir("ui_left_only");
+    const std::string take = dir + "/left.take";
+    {
+        const Take pinch = read_leap_recording(testutil::data("corpus/leap/pinch-57fps.json"));
+        TakeWriter w(take, TakeMetadata{});
+        for (Frame f : pinch.frames) {
+            for (Hand& h : f.hands) h = mirror_x(h);  // a real left hand (docs/skeleton.md 5)
+            w.append(f);
+        }
+        w.close(TakeEnd{"test", 0, 0, static_cast<std::int64_t>(pinch.frames.size()), 0, 0, ""});
+    }
+    HostOptions o;
+    o.width = 1280;
+    o.height = 720;
+    o.time_step_s = 1.0 / 60;
+    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    run_frames(*app, 3);
+    CHECK(app->angles().options().hand == HandType::Left);
+    CHECK(app->angles().error().empty());
+    CHECK(app->angles().result().frames() == 133);
+    ExportPanel& ex = app->export_panel();
+    CHECK_FALSE(ex.form.both_hands);
+    CHECK(ex.form.options.hand == HandType::Left);
+    ExportRequest q = ex.form;
+    q.format = ExportFormat::Csv;
+    q.out = dir + "/editor.csv";
+    q.source_frames = app->range_frames();
+    ex.fill_clip(q);
+    REQUIRE(ex.start(app->angles_shared(), q));
+    ex.wait();
+    REQUIRE(ex.error().empty());
+    auto r = testutil::run({testutil::exe(), "convert", take, dir + "/cli.csv", "--hand", "left"});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    CHECK(bytes(q.out) == bytes(dir + "/cli.csv"));
+    // The right hand chosen in the curves stays chosen for a file that has it.
+    REQUIRE(app->open_file(kPinch));
+    run_frames(*app, 2);
+    CHECK(app->angles().options().hand == HandType::Right);
+}
+
 TEST_CASE("ui export: the report and the comparison are the command line's, written in the background") {
     const std::string dir = testutil::scratch_dir("ui_export_report");
     auto app = curves_editor();

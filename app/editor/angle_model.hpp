@@ -66,6 +66,9 @@ public:
     /// Change the reference / hand and re-solve the current frame list.
     void set_reference(ReferenceMode mode);
     void set_hand(HandType hand);
+    /// The hand of the first solve, before there is one (a new file): no
+    /// solve is started.
+    void preset_hand(HandType hand) { options_.hand = hand; }
     void set_anybody_values(bool on) { anybody_ = on; }
     /// The part of the solved list whose angles are kept (positions in the
     /// list, SolveOptions::list_in / list_out): the editor solves the whole

@@ -128,6 +128,14 @@ void EditorApp::install(Loaded l) {
         drag_marker_ = popup_marker_ = -1;
     }
     if (angles_) l.angles->set_anybody_values(angles_->anybody_values());
+    // The curves' hand: the one chosen so far when the new file holds it,
+    // else the one it holds (a take of the left hand alone opens on it).
+    if (l.angles && l.angles->available()) {
+        const TrackCache& cache = *l.angles->cache();
+        HandType hand = angles_ ? angles_->options().hand : HandType::Right;
+        if (cache.rows(hand) == 0) hand = hand == HandType::Right ? HandType::Left : HandType::Right;
+        if (cache.rows(hand) > 0) l.angles->preset_hand(hand);
+    }
     angles_ = std::move(l.angles);
     if (!curves_chosen_) curves_shown_ = angles_ && angles_->available();
     angles_key_ = {};
@@ -163,6 +171,7 @@ void EditorApp::install(Loaded l) {
     // the format holds both (the panel's Hand: Both).
     export_->form.both_hands = angles_ && angles_->available() && angles_->cache()->rows(HandType::Right) > 0 &&
                                angles_->cache()->rows(HandType::Left) > 0;
+    if (angles_) export_->form.options.hand = angles_->options().hand;  // one hand: the curves' hand
     if (renderer_) {
         viewport_ = std::make_unique<Viewport3D>(*renderer_, *source_);
         if (options) viewport_->options() = *options;
