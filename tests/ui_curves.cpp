@@ -415,6 +415,42 @@ TEST_CASE("ui curves: a take of the left hand alone opens on the left hand, its 
     CHECK(app->angles().options().hand == HandType::Right);
 }
 
+TEST_CASE("ui files: an edit opens on its own hand and reference, its export is convert of the edit") {
+    const std::string dir = testutil::scratch_dir("ui_edit_settings");
+    const std::string take = testutil::write_two_hand_take(dir);
+    HostOptions o;
+    o.width = 1280;
+    o.height = 720;
+    o.time_step_s = 1.0 / 60;
+    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    run_frames(*app, 2);
+    app->session().set_hand(HandType::Left);
+    app->session().set_reference(ReferenceMode::AnyBodyHorizontal);
+    const std::string edit = dir + "/two.rmedit";
+    REQUIRE(app->save_edit(edit));
+    REQUIRE(app->open_file(kPinch));
+    run_frames(*app, 2);
+    REQUIRE(app->open_file(edit));
+    run_frames(*app, 3);
+    CHECK(app->angles().options().hand == HandType::Left);
+    CHECK(app->angles().options().reference == ReferenceMode::AnyBodyHorizontal);
+    CHECK(app->angles().error().empty());
+    ExportPanel& ex = app->export_panel();
+    CHECK_FALSE(ex.form.both_hands);  // an edit's hand, as convert of it
+    ExportRequest q = ex.form;
+    q.format = ExportFormat::Csv;
+    q.out = dir + "/editor.csv";
+    q.source_frames = app->range_frames();
+    ex.fill_clip(q);
+    REQUIRE(ex.start(app->angles_shared(), q));
+    ex.wait();
+    REQUIRE(ex.error().empty());
+    auto r = testutil::run({testutil::exe(), "convert", edit, dir + "/cli.csv"});
+    REQUIRE_MESSAGE(r.exit_code == 0, r.err);
+    CHECK(r.out.find("left hand, anybody-horizontal reference") != std::string::npos);
+    CHECK(bytes(q.out) == bytes(dir + "/cli.csv"));
+}
+
 TEST_CASE("ui export: the report and the comparison are the command line's, written in the background") {
     const std::string dir = testutil::scratch_dir("ui_export_report");
     auto app = curves_editor();

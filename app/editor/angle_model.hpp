@@ -69,6 +69,7 @@ public:
     /// The hand of the first solve, before there is one (a new file): no
     /// solve is started.
     void preset_hand(HandType hand) { options_.hand = hand; }
+    void preset_reference(ReferenceMode mode) { options_.reference = mode; }
     void set_anybody_values(bool on) { anybody_ = on; }
     /// The part of the solved list whose angles are kept (positions in the
     /// list, SolveOptions::list_in / list_out): the editor solves the whole

@@ -128,11 +128,16 @@ void EditorApp::install(Loaded l) {
         drag_marker_ = popup_marker_ = -1;
     }
     if (angles_) l.angles->set_anybody_values(angles_->anybody_values());
-    // The curves' hand: the one chosen so far when the new file holds it,
-    // else the one it holds (a take of the left hand alone opens on it).
+    // The curves' hand: an edit's own setting (as convert of the edit
+    // solves), else the one chosen so far when the new file holds it, else
+    // the one it holds (a take of the left hand alone opens on it).
     if (l.angles && l.angles->available()) {
         const TrackCache& cache = *l.angles->cache();
         HandType hand = angles_ ? angles_->options().hand : HandType::Right;
+        if (edit_file_) {
+            hand = edit_file_->session().state().settings.hand;
+            l.angles->preset_reference(edit_file_->session().state().settings.reference);
+        }
         if (cache.rows(hand) == 0) hand = hand == HandType::Right ? HandType::Left : HandType::Right;
         if (cache.rows(hand) > 0) l.angles->preset_hand(hand);
     }
@@ -169,9 +174,14 @@ void EditorApp::install(Loaded l) {
     }
     // As convert without --hand: both hands where the file holds two and
     // the format holds both (the panel's Hand: Both).
-    export_->form.both_hands = angles_ && angles_->available() && angles_->cache()->rows(HandType::Right) > 0 &&
+    // (An edit has a hand of its own, which convert of it writes.)
+    export_->form.both_hands = !edit_file_ && angles_ && angles_->available() &&
+                               angles_->cache()->rows(HandType::Right) > 0 &&
                                angles_->cache()->rows(HandType::Left) > 0;
-    if (angles_) export_->form.options.hand = angles_->options().hand;  // one hand: the curves' hand
+    if (angles_) {  // one hand: the curves' hand and reference
+        export_->form.options.hand = angles_->options().hand;
+        export_->form.options.reference = angles_->options().reference;
+    }
     if (renderer_) {
         viewport_ = std::make_unique<Viewport3D>(*renderer_, *source_);
         if (options) viewport_->options() = *options;
