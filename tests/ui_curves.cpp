@@ -42,6 +42,30 @@ std::unique_ptr<EditorApp> curves_editor(int w = 1280, int h = 720) {
     return app;
 }
 
+// An editor at 1280x720 on `file`, a fixed 1/60 s step.
+std::unique_ptr<EditorApp> editor_on(const std::string& file) {
+    HostOptions o;
+    o.width = 1280;
+    o.height = 720;
+    o.time_step_s = 1.0 / 60;
+    return std::make_unique<EditorApp>(make_headless_host(o), file);
+}
+
+// The export panel's form as `format` to `out`, over the in/out range of
+// the current clip, as the Export button starts it; waits, the UI drawing.
+void export_form(EditorApp& app, ExportRequest q, ExportFormat format, const std::string& out) {
+    ExportPanel& ex = app.export_panel();
+    q.format = format;
+    q.out = out;
+    q.source_frames = app.range_frames();
+    ex.fill_clip(q);
+    REQUIRE(ex.start(app.angles_shared(), q));
+    while (ex.running()) REQUIRE(app.frame());
+    ex.wait();
+    INFO(ex.error());
+    REQUIRE(ex.error().empty());
+}
+
 void run_frames(EditorApp& app, int n) {
     for (int i = 0; i < n; ++i) REQUIRE(app.frame());
 }
@@ -322,11 +346,7 @@ TEST_CASE("ui export: BVH, CSV and AnyBody from the panel equal rosemotion conve
 TEST_CASE("ui export: Hand Both, the default for a two-hand take, writes the files of convert --hand both") {
     const std::string dir = testutil::scratch_dir("ui_export_both");
     const std::string take = testutil::write_two_hand_take(dir);
-    HostOptions o;
-    o.width = 1280;
-    o.height = 720;
-    o.time_step_s = 1.0 / 60;
-    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    auto app = editor_on(take);
     run_frames(*app, 2);
     ExportPanel& ex = app->export_panel();
     CHECK(ex.form.both_hands);  // two hands in the file: both, as convert without --hand
@@ -336,39 +356,29 @@ TEST_CASE("ui export: Hand Both, the default for a two-hand take, writes the fil
     REQUIRE(app->frame(true));
     write_file_atomic(dir + "/export-both.png", render::encode_png(app->last_capture()));
     for (const char* name : {"both.csv", "both.bvh", "both.glb"}) {
-        ExportRequest q = ex.form;
         const std::string ext = fs::path(name).extension().string();
-        q.format = ext == ".csv" ? ExportFormat::Csv : ext == ".bvh" ? ExportFormat::Bvh : ExportFormat::Gltf;
-        q.out = dir + "/editor-" + name;
-        q.source_frames = app->range_frames();
-        app->export_panel().fill_clip(q);
-        REQUIRE(ex.start(app->angles_shared(), q));
-        while (ex.running()) REQUIRE(app->frame());
-        ex.wait();
-        INFO(ex.error());
-        REQUIRE(ex.error().empty());
+        const std::string out = dir + "/editor-" + name;
+        export_form(*app, ex.form,
+                    ext == ".csv"   ? ExportFormat::Csv
+                    : ext == ".bvh" ? ExportFormat::Bvh
+                                    : ExportFormat::Gltf,
+                    out);
         // 133 right-hand frames, the left missing in frames 40-49.
         CHECK(ex.status().find("(both hands, 133 right, 123 left frames") != std::string::npos);
         if (ext != ".csv") CHECK(ex.status().find("frames 40-49") != std::string::npos);
         auto r = testutil::run({testutil::exe(), "convert", take, dir + "/cli-" + name});
         REQUIRE_MESSAGE(r.exit_code == 0, r.err);
         CHECK(r.out.find("both hands") != std::string::npos);
-        CHECK(bytes(q.out) == bytes(dir + "/cli-" + name));
+        CHECK(bytes(out) == bytes(dir + "/cli-" + name));
     }
     // One hand chosen: the right hand's file, as convert --hand right.
-    ExportRequest q = ex.form;
-    q.format = ExportFormat::Csv;
-    q.both_hands = false;
-    q.options.hand = HandType::Right;
-    q.out = dir + "/editor-right.csv";
-    q.source_frames = app->range_frames();
-    app->export_panel().fill_clip(q);
-    REQUIRE(ex.start(app->angles_shared(), q));
-    ex.wait();
-    REQUIRE(ex.error().empty());
+    ExportRequest right = ex.form;
+    right.both_hands = false;
+    right.options.hand = HandType::Right;
+    export_form(*app, right, ExportFormat::Csv, dir + "/editor-right.csv");
     REQUIRE(testutil::run({testutil::exe(), "convert", take, dir + "/cli-right.csv", "--hand", "right"}).exit_code ==
             0);
-    CHECK(bytes(q.out) == bytes(dir + "/cli-right.csv"));
+    CHECK(bytes(dir + "/editor-right.csv") == bytes(dir + "/cli-right.csv"));
     // A one-hand file opens with one hand chosen.
     REQUIRE(app->open_file(kPinch));
     CHECK(!app->export_panel().form.both_hands);
@@ -386,11 +396,7 @@ TEST_CASE("ui curves: a take of the left hand alone opens on the left hand, its 
         }
         w.close(TakeEnd{"test", 0, 0, static_cast<std::int64_t>(pinch.frames.size()), 0, 0, ""});
     }
-    HostOptions o;
-    o.width = 1280;
-    o.height = 720;
-    o.time_step_s = 1.0 / 60;
-    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    auto app = editor_on(take);
     run_frames(*app, 3);
     CHECK(app->angles().options().hand == HandType::Left);
     CHECK(app->angles().error().empty());
@@ -398,17 +404,10 @@ TEST_CASE("ui curves: a take of the left hand alone opens on the left hand, its 
     ExportPanel& ex = app->export_panel();
     CHECK_FALSE(ex.form.both_hands);
     CHECK(ex.form.options.hand == HandType::Left);
-    ExportRequest q = ex.form;
-    q.format = ExportFormat::Csv;
-    q.out = dir + "/editor.csv";
-    q.source_frames = app->range_frames();
-    ex.fill_clip(q);
-    REQUIRE(ex.start(app->angles_shared(), q));
-    ex.wait();
-    REQUIRE(ex.error().empty());
+    export_form(*app, ex.form, ExportFormat::Csv, dir + "/editor.csv");
     auto r = testutil::run({testutil::exe(), "convert", take, dir + "/cli.csv", "--hand", "left"});
     REQUIRE_MESSAGE(r.exit_code == 0, r.err);
-    CHECK(bytes(q.out) == bytes(dir + "/cli.csv"));
+    CHECK(bytes(dir + "/editor.csv") == bytes(dir + "/cli.csv"));
     // The right hand chosen in the curves stays chosen for a file that has it.
     REQUIRE(app->open_file(kPinch));
     run_frames(*app, 2);
@@ -418,11 +417,7 @@ TEST_CASE("ui curves: a take of the left hand alone opens on the left hand, its 
 TEST_CASE("ui files: an edit opens on its own hand and reference, its export is convert of the edit") {
     const std::string dir = testutil::scratch_dir("ui_edit_settings");
     const std::string take = testutil::write_two_hand_take(dir);
-    HostOptions o;
-    o.width = 1280;
-    o.height = 720;
-    o.time_step_s = 1.0 / 60;
-    auto app = std::make_unique<EditorApp>(make_headless_host(o), take);
+    auto app = editor_on(take);
     run_frames(*app, 2);
     app->session().set_hand(HandType::Left);
     app->session().set_reference(ReferenceMode::AnyBodyHorizontal);
@@ -437,18 +432,11 @@ TEST_CASE("ui files: an edit opens on its own hand and reference, its export is 
     CHECK(app->angles().error().empty());
     ExportPanel& ex = app->export_panel();
     CHECK_FALSE(ex.form.both_hands);  // an edit's hand, as convert of it
-    ExportRequest q = ex.form;
-    q.format = ExportFormat::Csv;
-    q.out = dir + "/editor.csv";
-    q.source_frames = app->range_frames();
-    ex.fill_clip(q);
-    REQUIRE(ex.start(app->angles_shared(), q));
-    ex.wait();
-    REQUIRE(ex.error().empty());
+    export_form(*app, ex.form, ExportFormat::Csv, dir + "/editor.csv");
     auto r = testutil::run({testutil::exe(), "convert", edit, dir + "/cli.csv"});
     REQUIRE_MESSAGE(r.exit_code == 0, r.err);
     CHECK(r.out.find("left hand, anybody-horizontal reference") != std::string::npos);
-    CHECK(bytes(q.out) == bytes(dir + "/cli.csv"));
+    CHECK(bytes(dir + "/editor.csv") == bytes(dir + "/cli.csv"));
 }
 
 TEST_CASE("ui export: the report and the comparison are the command line's, written in the background") {
