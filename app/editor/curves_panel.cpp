@@ -369,13 +369,18 @@ void CurvesPanel::draw_plot(AngleModel& m, const AngleModel* filtered, const Mot
         return;
     }
     frozen_ = false;
-    if (!keep) kept_.clear(), kept_legend_.clear();
-    if (keep) kept_.begin(*dl);
+    if (keep) {
+        kept_.begin(*dl);
+    } else {
+        kept_.clear();
+        kept_legend_.clear();
+    }
     dl->AddRectFilled(ImVec2(x0, top), ImVec2(x1, bottom), palette::kTrack, 4);
     if (!m.solved() || curves.empty()) {
         const char* msg = !m.error().empty() ? m.error().c_str() : "Choose joints to plot (Joints\xE2\x80\xA6)";
         dl->AddText(ImVec2(x0 + 12, top + 10), palette::kTextDim, msg);
-        kept_.clear(), kept_legend_.clear();
+        kept_.clear();
+        kept_legend_.clear();
         return;
     }
     // y range: all shown curves over the whole solve (stable while panning).

@@ -189,33 +189,42 @@ void export_anybody(const AngleModel& model, const ExportRequest& q, const std::
     progress = 1.0f;
 }
 
+// The glTF of a motion with its key times, named after the model's file,
+// as `convert` writes it; a motion the writer refuses names the input.
+void write_gltf_export(const AngleModel& model, const std::string& out, const Motion& motion,
+                       std::vector<double> times_s, std::vector<std::string> notes, bool carpals_estimated) {
+    GltfOptions g;
+    g.frame = leap_gltf_frame();
+    g.times_s = std::move(times_s);
+    g.notes = std::move(notes);
+    if (carpals_estimated) g.notes.push_back(kCarpalsEstimatedNote);
+    g.animation_name = stem_of(model.path());
+    try {
+        write_gltf(out, motion, g);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(model.path(), e.what());
+    }
+}
+
 // BVH, CSV or glTF of both hands: convert --hand both's solve and writers
 // (formats/both_hands.hpp). Returns the status notes.
 std::string export_both_hands(const AngleModel& model, const ExportRequest& q, const TrackCache& cache,
-                              const std::vector<int>& frames, const SolveOptions& opt, std::atomic<float>& progress) {
+                              const std::vector<int>& frames, const SolveOptions& opt, const std::atomic<bool>& cancel,
+                              std::atomic<float>& progress) {
     const BothHands both = solve_both_hands(cache, frames, opt, model.path());
     progress = 0.5f;
+    if (cancel) return {};
     std::string notes = "both hands, " + both.accepted + " frames";
     if (q.format == ExportFormat::Csv) {
         write_angles_csv(q.out, both_hands_angles(both, q.arm));
     } else {
         BothHandsMotion m = both_hands_motion(both, q.channels);
         for (const std::string& n : m.notes) notes += "; " + n;
-        if (q.format == ExportFormat::Bvh) {
+        if (q.format == ExportFormat::Bvh)
             write_bvh(q.out, m.motion);
-        } else {
-            GltfOptions g;
-            g.frame = leap_gltf_frame();
-            g.times_s = std::move(m.times_s);
-            g.notes = m.notes;
-            if (both.sides.front().track.carpals_estimated) g.notes.push_back(kCarpalsEstimatedNote);
-            g.animation_name = stem_of(model.path());
-            try {
-                write_gltf(q.out, m.motion, g);
-            } catch (const std::invalid_argument& e) {
-                throw InputError(model.path(), e.what());
-            }
-        }
+        else
+            write_gltf_export(model, q.out, m.motion, std::move(m.times_s), m.notes,
+                              both.sides.front().track.carpals_estimated);
     }
     progress = 1.0f;
     return notes;
@@ -287,7 +296,8 @@ std::string run_export(const AngleModel& model, const ExportRequest& q, const st
         progress = 0.3f;
         if (cancel) return {};
     }
-    if (q.both_hands && holds_both_hands(q.format)) return export_both_hands(model, q, *cache, frames, opt, progress);
+    if (q.both_hands && holds_both_hands(q.format))
+        return export_both_hands(model, q, *cache, frames, opt, cancel, progress);
     SolveResult r = solve(*cache, frames, opt);
     progress = 0.5f;
     if (cancel) return {};
@@ -305,19 +315,9 @@ std::string run_export(const AngleModel& model, const ExportRequest& q, const st
             write_angles_csv(q.out, angles);
             break;
         }
-        case ExportFormat::Gltf: {
-            GltfOptions g;
-            g.frame = leap_gltf_frame();
-            g.times_s = r.times_s;
-            if (r.track.carpals_estimated) g.notes.push_back(kCarpalsEstimatedNote);
-            g.animation_name = stem_of(model.path());
-            try {
-                write_gltf(q.out, to_motion(r, q.channels), g);
-            } catch (const std::invalid_argument& e) {
-                throw InputError(model.path(), e.what());
-            }
+        case ExportFormat::Gltf:
+            write_gltf_export(model, q.out, to_motion(r, q.channels), r.times_s, {}, r.track.carpals_estimated);
             break;
-        }
         case ExportFormat::AnyBody:
             break;  // handled above
         case ExportFormat::Png:

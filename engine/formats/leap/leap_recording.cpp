@@ -1,13 +1,13 @@
 // Leap recordings: leapjs-playback formatVersion 0.1 / 1 / 2 (.json, .json.lz),
 // plain JSON arrays of v6 frames and JSON-lines streams (docs/recording.md 2-3).
 #include "formats/leap/leap_recording.hpp"
-#include "util/json_number.hpp"
 
 #include "formats/leap/lzstring.hpp"
 #include "solve/metacarpals.hpp"
 #include "solve/reconstruct.hpp"
 #include "util/error.hpp"
 #include "util/io_util.hpp"
+#include "util/json_number.hpp"
 #include "util/text_limits.hpp"
 
 #include <nlohmann/json.hpp>

@@ -352,10 +352,7 @@ namespace {
 // (a json::exception, as for other malformed JSON there).
 std::int64_t int_value(const json& j, const char* key) {
     const auto it = j.find(key);
-    if (it == j.end() || it->is_null()) return 0;
-    const std::optional<std::int64_t> v = json_integer<std::int64_t>(*it);
-    if (!v) throw json::type_error::create(302, std::string("\"") + key + "\" is not an integer that fits", nullptr);
-    return *v;
+    return it == j.end() || it->is_null() ? 0 : json_integer_at<std::int64_t>(*it, key);
 }
 
 struct ChunkHeader {
