@@ -342,17 +342,29 @@ TEST_CASE("process: 200 000 lines quickly, read with the poll API, long lines in
     for (std::size_t i = 0; i < lines.size(); ++i) REQUIRE(lines[i].text == std::to_string(i + 1));
     for (std::size_t i = 1; i < lines.size(); ++i) REQUIRE(lines[i].t_s >= lines[i - 1].t_s);
 
-    ProcessOptions l;
-    l.argv = {"/bin/sh", "-c", "head -c 2500 /dev/zero | tr '\\0' x; echo"};
-    l.max_line_bytes = 1000;
-    Process q;
-    REQUIRE(q.start(l));
-    q.wait();
-    auto pieces = q.take_lines();
-    REQUIRE(pieces.size() == 3);
-    CHECK(pieces[0].text == std::string(1000, 'x'));
-    CHECK(pieces[1].text == std::string(1000, 'x'));
-    CHECK(pieces[2].text == std::string(500, 'x'));
+    // The same pieces whether the line and its end come in two writes (tr,
+    // then echo: two reads, or one if the reader is late) or in one (printf
+    // of 2,501 bytes, one atomic pipe write: one read). A line of exactly
+    // two pieces has no empty third.
+    for (const char* script : {"head -c 2500 /dev/zero | tr '\\0' x; echo",
+                               "x=$(head -c 2500 /dev/zero | tr '\\0' x); printf '%s\\n' \"$x\"",
+                               "x=$(head -c 2000 /dev/zero | tr '\\0' x); printf '%s\\n' \"$x\"; echo end"}) {
+        CAPTURE(script);
+        ProcessOptions l;
+        l.argv = {"/bin/sh", "-c", script};
+        l.max_line_bytes = 1000;
+        Process q;
+        REQUIRE(q.start(l));
+        q.wait();
+        auto pieces = q.take_lines();
+        std::vector<std::string> got;
+        for (const OutputLine& piece : pieces) got.push_back(piece.text);
+        const bool exact = std::string(script).find("2000") != std::string::npos;
+        const std::vector<std::string> want =
+            exact ? std::vector<std::string>{std::string(1000, 'x'), std::string(1000, 'x'), "end"}
+                  : std::vector<std::string>{std::string(1000, 'x'), std::string(1000, 'x'), std::string(500, 'x')};
+        CHECK(got == want);
+    }
 }
 
 TEST_CASE("process: cancel stops the child's whole group, a grandchild included") {

@@ -225,19 +225,26 @@ void Process::deliver(OutputStream s, const char* data, std::size_t n, std::stri
     result_.bytes += static_cast<std::int64_t>(n);
     if (options_.on_output) options_.on_output(s, std::string_view(data, n));
     const std::size_t cap = std::max<std::size_t>(1, options_.max_line_bytes);
+    // A long line goes out in pieces of `cap` bytes, each as soon as more of
+    // the line follows it; the line end sends the rest (1..cap bytes). The
+    // pieces are then the same however the pipe's reads cut the output (a
+    // line and its end read at once, or apart).
+    auto add = [&](const char* p, std::size_t len) {
+        partial.append(p, len);
+        while (partial.size() > cap) {
+            emit_line(s, partial.substr(0, cap), t);
+            partial.erase(0, cap);
+        }
+    };
     std::size_t start = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (data[i] != '\n') continue;
-        partial.append(data + start, i - start);
+        add(data + start, i - start);
         emit_line(s, std::move(partial), t);
         partial.clear();
         start = i + 1;
     }
-    partial.append(data + start, n - start);
-    while (partial.size() >= cap) {
-        emit_line(s, partial.substr(0, cap), t);
-        partial.erase(0, cap);
-    }
+    add(data + start, n - start);
 }
 
 // The reader thread: reads both pipes, watches the child (without reaping it

@@ -35,7 +35,8 @@ enum class OutputStream { Stdout, Stderr };
 
 /// One line of output, without its line end ("\n", or "\r\n": the '\r' is
 /// removed too). The last line may lack a line end; a line longer than
-/// ProcessOptions::max_line_bytes arrives in pieces of that size.
+/// ProcessOptions::max_line_bytes arrives in pieces of that size, the last
+/// one holding the rest (2,500 bytes at 1,000: 1,000, 1,000, 500).
 struct OutputLine {
     OutputStream stream = OutputStream::Stdout;
     std::string text;
